@@ -1,0 +1,110 @@
+"""A Manipulator turned into numeric arrays, and the checking of joint-space inputs.
+
+Kept apart from :mod:`ledlib.robot` so the model stays plain data (symbolic or numeric) and
+the numeric kernels (:mod:`ledlib.lagrange_euler`, :mod:`ledlib.newton_euler`) share one
+validated, precomputed form of it.
+"""
+
+import numpy as np
+
+from .dh import Q_PRISMATIC, Q_REVOLUTE, chain_frames, dh_matrix
+from .errors import LedlibError
+from .inertia import mass_properties
+
+
+class NumericChain:
+    """Float arrays of a numeric :class:`~ledlib.robot.Manipulator`.
+
+    Attributes
+    ----------
+    n : int
+        Number of moving joints.
+    moving : numpy.ndarray of int, (n,)
+        0-based link index of each moving joint.
+    revolute : numpy.ndarray of bool, (n,)
+    Q : numpy.ndarray, (n, 4, 4)
+        The paper's Q_j of each moving joint.
+    J : numpy.ndarray, (n, 4, 4)
+        Pseudo-inertia of each moving link in its own frame, with the fixed links that
+        follow it lumped in (``J ← J + T J_fixed T^T``), kg·m².
+    mass, com, inertia : numpy.ndarray, (n,), (n, 3), (n, 3, 3)
+        The same lumped bodies as mass (kg), centre of mass in the link frame (m) and inertia
+        about the centre of mass (kg·m²), for Newton–Euler.
+    gravity : numpy.ndarray, (3,)
+        m/s², base frame.
+
+    Examples
+    --------
+    >>> from ledlib import paper_arm
+    >>> chain = paper_arm().chain()
+    >>> chain.n, chain.J.shape
+    (4, (4, 4, 4))
+    """
+
+    def __init__(self, robot):
+        if robot.is_symbolic:
+            raise LedlibError(
+                "this robot has symbolic parameters: numeric methods need numbers "
+                "(use ledlib.symbolic.closed_form for the symbolic model)")
+        links = robot.links
+        self.n = robot.n
+        self.n_links = len(links)
+        self.kinds = [link.joint for link in links]
+        self.a, self.alpha, self.d, self.theta = (
+            np.array([getattr(link, f) for link in links], dtype=float) for f in ("a", "alpha", "d", "theta"))
+        self.moving = np.array([i for i, link in enumerate(links) if link.moves], dtype=int)
+        self.revolute = np.array([links[i].joint == "revolute" for i in self.moving], dtype=bool)
+        self.Q = np.array([Q_REVOLUTE if r else Q_PRISMATIC for r in self.revolute]).reshape(self.n, 4, 4)
+        self.gravity = np.asarray(robot.gravity, dtype=float)
+        self.J = self._lumped_pseudo_inertias(links)
+        self.mass = self.J[:, 3, 3].copy()
+        self.com = np.zeros((self.n, 3))
+        self.inertia = np.zeros((self.n, 3, 3))
+        for p in range(self.n):
+            if self.mass[p] > 0:
+                _, self.com[p], self.inertia[p] = mass_properties(self.J[p])
+
+    def _lumped_pseudo_inertias(self, links):
+        J = np.zeros((self.n, 4, 4))
+        owner, to_owner = -1, np.eye(4)  # moving link a fixed link is attached to, and T_owner^k
+        for i, link in enumerate(links):
+            if link.moves:
+                owner += 1
+                to_owner = np.eye(4)
+                J[owner] += link.pseudo_inertia()
+            else:
+                to_owner = to_owner @ dh_matrix(link.a, link.alpha, link.d, link.theta)
+                if owner >= 0:  # fixed links before the first joint belong to the base
+                    J[owner] += to_owner @ link.pseudo_inertia() @ to_owner.T
+        return J
+
+    def batch(self, x, name="q"):
+        """Check a joint-space input; return it as ``(N, n)`` and whether it was one sample.
+
+        >>> from ledlib import paper_arm
+        >>> paper_arm().chain().batch([0.0, 0.0, 0.0], "q")
+        Traceback (most recent call last):
+        ...
+        ledlib.errors.LedlibError: q has shape (3,): expected (4,) or (N, 4) for a robot with 4 moving joints
+        """
+        try:
+            array = np.asarray(x, dtype=float)
+        except (TypeError, ValueError):
+            raise LedlibError(f"{name} is not an array of numbers: {x!r}") from None
+        if array.ndim not in (1, 2) or array.shape[-1] != self.n:
+            raise LedlibError(
+                f"{name} has shape {array.shape}: expected ({self.n},) or (N, {self.n}) "
+                f"for a robot with {self.n} moving joints")
+        if not np.all(np.isfinite(array)):
+            raise LedlibError(f"{name} contains NaN or infinite values")
+        return np.atleast_2d(array), array.ndim == 1
+
+    def frames(self, q):
+        """T_0^i for every frame, ``(N, L + 1, 4, 4)``, from joint values ``q`` (N, n)."""
+        N = q.shape[0]
+        theta = np.broadcast_to(self.theta, (N, self.n_links)).copy()
+        d = np.broadcast_to(self.d, (N, self.n_links)).copy()
+        theta[:, self.moving[self.revolute]] += q[:, self.revolute]
+        d[:, self.moving[~self.revolute]] += q[:, ~self.revolute]
+        A = dh_matrix(self.a, self.alpha, d, theta)  # (N, L, 4, 4)
+        return chain_frames([A[:, i] for i in range(self.n_links)])

@@ -1,0 +1,159 @@
+"""Loading and validating the files under ``data/`` (robots as TOML).
+
+A robot file holds a list of ``[[links]]``, each with its DH row and its mass model::
+
+    gravity_m_s2 = [0.0, 0.0, -9.81]      # optional, base frame
+
+    [[links]]
+    joint = "revolute"                    # revolute | prismatic | fixed
+    a_m = 0.4
+    alpha_deg = 0.0
+    d_m = 0.0
+    theta_deg = 0.0                       # joint offset for a revolute joint
+    shape = "rod"                         # rod | box_section | explicit
+    mass_kg = 4.0                         # rod: mass_kg, length_m, axis
+    length_m = 0.4
+    axis = "-x"
+
+``box_section`` takes ``length_m, width_m, height_m, wall_m, density_kg_m3, axis``;
+``explicit`` takes ``mass_kg, com_m`` (3) and ``inertia_kg_m2`` (3x3, about the centre of mass).
+``physical_check = false`` in a link is the explicit opt-out for published data that breaks
+physical consistency. Every error names the file, the link and the field.
+"""
+
+import math
+import tomllib
+from pathlib import Path
+
+from .errors import LedlibError
+from .inertia import box_section, rod
+from .robot import Link, Manipulator
+
+#: The project's ``data/`` folder (ledlib is installed in place with ``pip install -e .``).
+DATA_DIR = Path(__file__).resolve().parent.parent / "data"
+
+_DH = ("joint", "a_m", "alpha_deg", "d_m", "theta_deg", "shape")
+_SHAPES = {
+    "rod": ("mass_kg", "length_m", "axis"),
+    "box_section": ("length_m", "width_m", "height_m", "wall_m", "density_kg_m3", "axis"),
+    "explicit": ("mass_kg", "com_m", "inertia_kg_m2"),
+}
+_OPTIONAL = ("name", "physical_check", "note")
+
+
+def resolve(path):
+    """A data path as given, or, if relative and absent, relative to the project root.
+
+    So ``"data/robots/paper_arm.toml"`` works from the repository root and from
+    ``notebooks/`` alike.
+
+    >>> resolve("data/robots/paper_arm.toml").is_file()
+    True
+    """
+    path = Path(path)
+    if not path.is_absolute() and not path.exists() and (DATA_DIR.parent / path).exists():
+        return DATA_DIR.parent / path
+    return path
+
+
+def read_toml(path):
+    """Parse a TOML file; a missing or malformed file is a :class:`LedlibError` naming it."""
+    path = resolve(path)
+    try:
+        with open(path, "rb") as handle:
+            return tomllib.load(handle), path
+    except FileNotFoundError:
+        raise LedlibError(f"{path}: file not found") from None
+    except tomllib.TOMLDecodeError as err:
+        raise LedlibError(f"{path}: not valid TOML: {err}") from None
+
+
+def _number(entry, key, where):
+    value = entry[key]
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise LedlibError(f"{where}: field '{key}': {value!r} is not a number")
+    if not math.isfinite(value):
+        raise LedlibError(f"{where}: field '{key}': {value} is not finite")
+    return float(value)
+
+
+def _link(entry, where):
+    if not isinstance(entry, dict):
+        raise LedlibError(f"{where}: expected a table of link fields, got {entry!r}")
+    shape = entry.get("shape")
+    if shape is not None and shape not in _SHAPES:
+        raise LedlibError(f"{where}: field 'shape': {shape!r} is not one of {', '.join(_SHAPES)}")
+    required = _DH + _SHAPES.get(shape, ())
+    missing = [key for key in required if key not in entry]
+    if missing:
+        raise LedlibError(f"{where}: missing field{'s' if len(missing) > 1 else ''} {', '.join(map(repr, missing))}")
+    unknown = sorted(set(entry) - set(required) - set(_OPTIONAL))
+    if unknown:
+        raise LedlibError(f"{where}: unknown field{'s' if len(unknown) > 1 else ''} {', '.join(map(repr, unknown))}"
+                          f" for shape {shape!r} (allowed: {', '.join(required + _OPTIONAL)})")
+    dh = dict(a=_number(entry, "a_m", where), alpha=math.radians(_number(entry, "alpha_deg", where)),
+              d=_number(entry, "d_m", where), theta=math.radians(_number(entry, "theta_deg", where)))
+    try:
+        if shape == "rod":
+            mass = _number(entry, "mass_kg", where)
+            com, inertia = rod(mass, _number(entry, "length_m", where), entry["axis"])
+        elif shape == "box_section":
+            mass, com, inertia = box_section(*(_number(entry, k, where) for k in _SHAPES[shape][:-1]),
+                                             axis=entry["axis"])
+        else:
+            mass, com, inertia = _number(entry, "mass_kg", where), entry["com_m"], entry["inertia_kg_m2"]
+    except ValueError as err:
+        raise LedlibError(f"{where}: {err}") from None
+    check = entry.get("physical_check", True)
+    if not isinstance(check, bool):
+        raise LedlibError(f"{where}: field 'physical_check': {check!r} is not true or false")
+    return Link(**dh, joint=entry["joint"], mass=mass, com=com, inertia=inertia,
+                name=entry.get("name", where), physical_check=check)
+
+
+def robot_from_dict(doc, source="robot"):
+    """Build a :class:`Manipulator` from a parsed robot document (see the module docstring).
+
+    >>> robot_from_dict({"links": []}, source="empty.toml")
+    Traceback (most recent call last):
+    ...
+    ledlib.errors.LedlibError: empty.toml: no [[links]] given
+    """
+    unknown = sorted(set(doc) - {"name", "description", "gravity_m_s2", "links", "notes"})
+    if unknown:
+        raise LedlibError(f"{source}: unknown top-level field{'s' if len(unknown) > 1 else ''} "
+                          f"{', '.join(map(repr, unknown))}")
+    entries = doc.get("links")
+    if not entries:
+        raise LedlibError(f"{source}: no [[links]] given")
+    if not isinstance(entries, list):
+        raise LedlibError(f"{source}: 'links' must be an array of tables ([[links]])")
+    links = [_link(entry, f"{source}: link {i}") for i, entry in enumerate(entries, start=1)]
+    gravity = doc.get("gravity_m_s2", [0.0, 0.0, -9.81])
+    if not isinstance(gravity, list) or len(gravity) != 3:
+        raise LedlibError(f"{source}: field 'gravity_m_s2': expected 3 numbers, got {gravity!r}")
+    gravity = [_number({"gravity_m_s2": g}, "gravity_m_s2", source) for g in gravity]
+    return Manipulator(links, gravity=gravity)
+
+
+def load_robot(path):
+    """Load a robot TOML file into a :class:`Manipulator`.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file; a relative path that does not exist from the working directory is looked
+        up from the project root (so notebooks can use ``"data/robots/..."``).
+
+    Returns
+    -------
+    Manipulator
+
+    Examples
+    --------
+    >>> robot = load_robot("data/robots/paper_arm.toml")
+    >>> robot.n, [round(link.mass, 2) for link in robot.links]
+    (4, [8.0, 5.0, 3.0, 1.5])
+    """
+    doc, path = read_toml(path)
+    return robot_from_dict(doc, source=str(path))

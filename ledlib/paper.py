@@ -1,0 +1,71 @@
+"""The paper's arm: six joints with 5 and 6 frozen, so four moving rod links (eq 33).
+
+Joint 1's axis is vertical, parallel to gravity; joints 2, 3 and 4 are parallel horizontal
+(pitch) axes. The DH table (standard DH, frame i at the distal end of link i)::
+
+    link   a_i   alpha_i   d_i   theta_i
+    1      0     +90°      l1    q1        column, a rod along -y1 (down to the base)
+    2      l2    0         0     q2        upper arm, a rod along -x2
+    3      l3    0         0     q3        forearm, a rod along -x3
+    4      l4    0         0     q4        wrist and tool, a rod along -x4
+
+Joints 5 and 6 are frozen at 0 so the wrist continues straight along x4; their links, the
+flange and the tool are lumped into link 4: its mass is the sum and its length runs to the
+tool point. ``data/robots/paper_arm.toml`` holds the default numbers and where they come from.
+"""
+
+import sympy as sp
+
+from .data import DATA_DIR, read_toml
+from .inertia import rod
+from .robot import Link, Manipulator
+
+PAPER_ARM_FILE = DATA_DIR / "robots" / "paper_arm.toml"
+_AXES = ("-y", "-x", "-x", "-x")
+
+
+def paper_arm(masses=None, lengths=None, payload=0.0, gravity=9.81):
+    """The paper's 4-DOF arm with uniform rod links.
+
+    Parameters
+    ----------
+    masses : sequence of 4, optional
+        m_1..m_4, kg (floats or sympy symbols). Defaults from ``data/robots/paper_arm.toml``.
+    lengths : sequence of 4, optional
+        l_1..l_4, m: l_1 is the column height d_1, l_2..l_4 are the DH a_i. Defaults from
+        the same file.
+    payload : float
+        Point mass at the tool point (frame 4 origin), kg, ≥ 0.
+    gravity : float or sympy expression
+        g, m/s²; gravity is (0, 0, −g) in the base frame.
+
+    Returns
+    -------
+    Manipulator
+
+    Examples
+    --------
+    >>> from ledlib import load_robot
+    >>> import numpy as np
+    >>> q = [0.1, 0.2, -0.3, 0.4]
+    >>> bool(np.allclose(paper_arm().inertia_matrix(q), load_robot(PAPER_ARM_FILE).inertia_matrix(q)))
+    True
+    >>> m = sp.symbols("m1:5", positive=True); l = sp.symbols("l1:5", positive=True)
+    >>> paper_arm(masses=m, lengths=l).pseudo_inertia(3)[0, 3]
+    -l3*m3/2
+    """
+    if masses is None or lengths is None:
+        doc, _ = read_toml(PAPER_ARM_FILE)
+        masses = masses if masses is not None else [link["mass_kg"] for link in doc["links"]]
+        lengths = lengths if lengths is not None else [link["length_m"] for link in doc["links"]]
+    masses, lengths = list(masses), list(lengths)
+    if len(masses) != 4 or len(lengths) != 4:
+        from .errors import LedlibError
+        raise LedlibError(f"paper_arm: needs 4 masses and 4 lengths, got {len(masses)} and {len(lengths)}")
+    links = []
+    for i, (mass, length, axis) in enumerate(zip(masses, lengths, _AXES), start=1):
+        com, inertia = rod(mass, length, axis)
+        dh = dict(a=0, alpha=sp.pi / 2, d=length) if i == 1 else dict(a=length, alpha=0, d=0)
+        links.append(Link(**dh, theta=0, mass=mass, com=com, inertia=inertia, name=f"paper_arm: link {i}"))
+    robot = Manipulator(links, gravity=(0, 0, -gravity))
+    return robot.with_payload(payload) if payload else robot

@@ -1,0 +1,504 @@
+"""The model: :class:`Link` (one DH row with its mass properties) and :class:`Manipulator`.
+
+Parameters may be floats or sympy expressions (for :mod:`ledlib.symbolic`); numeric
+methods need numbers and say so otherwise. Joints are numbered from 1 where a person reads
+them (``lock(2)``, ``pseudo_inertia(1)``); array positions are 0-based, so joint j is
+``q[j - 1]``.
+"""
+
+import math
+import warnings
+
+import numpy as np
+import sympy as sp
+
+from . import inertia as _inertia
+from .errors import LedlibError
+
+JOINT_KINDS = ("revolute", "prismatic", "fixed")
+
+
+def _scalar(value, where, field):
+    """A float, or a sympy expression kept as it is; anything else is an error."""
+    if isinstance(value, sp.Basic):
+        if value.is_number:
+            value = complex(value)
+            if value.imag:
+                raise LedlibError(f"{where}: field '{field}': {value} is not real")
+            value = value.real
+        else:
+            return value
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise LedlibError(f"{where}: field '{field}': {value!r} is not a number") from None
+    if not math.isfinite(value):
+        raise LedlibError(f"{where}: field '{field}': {value} is not finite")
+    return value
+
+
+def _vector(values, where, field, shape):
+    """A flat list of scalars from an array-like of the given shape."""
+    array = np.array(values.tolist() if isinstance(values, sp.MatrixBase) else values, dtype=object)
+    if array.shape != shape:
+        raise LedlibError(f"{where}: field '{field}': expected shape {shape}, got {values!r}")
+    return [_scalar(x, where, field) for x in array.ravel()]
+
+
+class Link:
+    """One link: its DH parameters, joint kind and mass properties (SI units, radians).
+
+    Parameters
+    ----------
+    a : float
+        DH link length a_i, m.
+    alpha : float
+        DH link twist α_i, rad.
+    d : float
+        DH link offset d_i, m; for a prismatic joint the offset added to q_i.
+    theta : float
+        DH joint angle θ_i, rad; for a revolute joint the offset added to q_i.
+    joint : {"revolute", "prismatic", "fixed"}
+        ``"fixed"`` links move with the previous link and add no joint.
+    mass : float
+        m_i, kg.
+    com : sequence of 3
+        Centre of mass r̄_i in frame i, m.
+    inertia : (3, 3) array_like, optional
+        Inertia tensor about the centre of mass, frame-i axes, kg·m²; zeros if omitted.
+    name : str, optional
+        Used in error messages (e.g. ``"paper_arm.toml: link 2"``).
+    physical_check : bool
+        Check that J_i is positive semidefinite (non-negative mass, symmetric inertia,
+        principal moments obeying the triangle inequality) and raise :class:`LedlibError`
+        if not. ``False`` is the explicit opt-out for published parameter sets that break
+        it: a :class:`UserWarning` says what is wrong instead. Checks that cannot be
+        decided for symbolic parameters are skipped.
+
+    Examples
+    --------
+    >>> link = Link(a=0.4, mass=4.0, com=(-0.2, 0, 0), inertia=np.diag([0, 0.0533, 0.0533]))
+    >>> link.mass, link.joint, link.com.tolist()
+    (4.0, 'revolute', [-0.2, 0.0, 0.0])
+    >>> Link(mass=-1.0)
+    Traceback (most recent call last):
+    ...
+    ledlib.errors.LedlibError: link: field 'mass': -1.0 kg is negative
+    """
+
+    def __init__(self, a=0.0, alpha=0.0, d=0.0, theta=0.0, joint="revolute", mass=0.0,
+                 com=(0.0, 0.0, 0.0), inertia=None, name=None, physical_check=True):
+        where = name or "link"
+        if joint not in JOINT_KINDS:
+            raise LedlibError(f"{where}: field 'joint': {joint!r} is not one of {', '.join(JOINT_KINDS)}")
+        self.name = name
+        self.joint = joint
+        self.physical_check = physical_check
+        self.a = _scalar(a, where, "a")
+        self.alpha = _scalar(alpha, where, "alpha")
+        self.d = _scalar(d, where, "d")
+        self.theta = _scalar(theta, where, "theta")
+        self.mass = _scalar(mass, where, "mass")
+        com = _vector(com, where, "com", (3,))
+        inertia = _vector(np.zeros((3, 3)) if inertia is None else inertia, where, "inertia", (3, 3))
+        self.is_symbolic = _inertia.is_symbolic(
+            self.a, self.alpha, self.d, self.theta, self.mass, com, inertia)
+        if _inertia.is_symbolic(com, inertia, self.mass):
+            self.com = sp.Matrix(com)
+            self.inertia = sp.Matrix(3, 3, inertia)
+        else:
+            self.com = np.array(com, dtype=float)
+            self.inertia = np.array(inertia, dtype=float).reshape(3, 3)
+        self._check_physical(where)
+
+    def _check_physical(self, where):
+        if isinstance(self.inertia, np.ndarray) and not isinstance(self.mass, sp.Basic):
+            problems = _inertia.consistency_problems(self.mass, self.inertia)
+        elif isinstance(self.mass, sp.Basic) and self.mass.is_negative:
+            problems = [("mass", f"{self.mass} kg is negative")]
+        else:
+            problems = []  # undecidable for symbolic parameters
+        for field, message in problems:
+            text = f"{where}: field '{field}': {message}"
+            if self.physical_check:
+                raise LedlibError(text)
+            warnings.warn(text + " (physical_check=False)", UserWarning, stacklevel=4)
+
+    @property
+    def moves(self):
+        """True for a revolute or prismatic joint."""
+        return self.joint != "fixed"
+
+    def pseudo_inertia(self):
+        """J_i (4, 4) in frame i: numpy array, or sympy Matrix for symbolic parameters."""
+        return _inertia.pseudo_inertia(self.mass, list(self.com), self.inertia.tolist())
+
+    def replace(self, **changes):
+        """A copy of this link with some constructor arguments changed.
+
+        >>> Link(a=0.4, mass=1.0).replace(mass=2.0).mass
+        2.0
+        """
+        args = dict(a=self.a, alpha=self.alpha, d=self.d, theta=self.theta, joint=self.joint,
+                    mass=self.mass, com=list(self.com), inertia=self.inertia.tolist(),
+                    name=self.name, physical_check=self.physical_check)
+        args.update(changes)
+        return Link(**args)
+
+    def __repr__(self):
+        return (f"Link(a={self.a}, alpha={self.alpha}, d={self.d}, theta={self.theta}, "
+                f"joint={self.joint!r}, mass={self.mass})")
+
+
+class Manipulator:
+    """An open-chain manipulator: links in order from the base, and gravity.
+
+    Parameters
+    ----------
+    links : sequence of Link
+        Link 1 first. Frame i is at the distal end of link i.
+    gravity : sequence of 3
+        Gravitational acceleration in the base frame, m/s²; the paper's ``G = (0, 0, −g)``.
+    joint_numbers : sequence of int, optional
+        The number a person uses for each moving joint; 1..n by default. :meth:`lock`
+        keeps the original numbers (locking joint 2 of four leaves joints 1, 3, 4).
+
+    Notes
+    -----
+    The paper writes ``T = D(q) q̈ + h(q, q̇) + C(q)`` (eq 4): **C is the gravity vector**,
+    not the Coriolis matrix of many other libraries; Coriolis and centrifugal terms are h.
+    Links with ``joint="fixed"`` are rigidly attached to the link before them: the dynamics
+    lumps each into the previous moving link by ``J ← J + A J_fixed A^T``.
+
+    Examples
+    --------
+    >>> from ledlib import paper_arm
+    >>> robot = paper_arm()
+    >>> robot.n, robot.fkine(np.zeros(4)).shape
+    (4, (5, 4, 4))
+    >>> robot.inertia_matrix(np.zeros((10, 4))).shape
+    (10, 4, 4)
+    """
+
+    def __init__(self, links, gravity=(0.0, 0.0, -9.81), joint_numbers=None):
+        self.links = tuple(links)
+        if not self.links:
+            raise LedlibError("a Manipulator needs at least one link")
+        for i, link in enumerate(self.links, start=1):
+            if not isinstance(link, Link):
+                raise LedlibError(f"link {i}: expected a ledlib.Link, got {type(link).__name__}")
+        self.gravity = _vector(gravity, "Manipulator", "gravity", (3,))
+        if not _inertia.is_symbolic(self.gravity):
+            self.gravity = np.array(self.gravity, dtype=float)
+        self.n = sum(link.moves for link in self.links)
+        numbers = tuple(range(1, self.n + 1)) if joint_numbers is None else tuple(int(j) for j in joint_numbers)
+        if len(numbers) != self.n:
+            raise LedlibError(f"joint_numbers {numbers} does not have one entry per moving joint ({self.n})")
+        self.joint_numbers = numbers
+        self.is_symbolic = any(link.is_symbolic for link in self.links) or _inertia.is_symbolic(self.gravity)
+        self._chain = None
+
+    # -- model changes -------------------------------------------------------------------
+    def lock(self, joint, at):
+        """A new Manipulator with moving joint ``joint`` (numbered from 1) fixed at ``at``.
+
+        Parameters
+        ----------
+        joint : int
+            1 ≤ joint ≤ n, counting moving joints only.
+        at : float or sympy expression
+            The joint value it is held at: rad (revolute) or m (prismatic).
+
+        Examples
+        --------
+        >>> from ledlib import paper_arm
+        >>> locked = paper_arm().lock(2, at=0.3)
+        >>> locked.n, locked.joint_numbers
+        (3, (1, 3, 4))
+        """
+        if isinstance(joint, bool) or not isinstance(joint, (int, np.integer)) or not 1 <= joint <= self.n:
+            raise LedlibError(f"lock: joint {joint!r} is out of range: this robot has joints 1..{self.n}")
+        at = _scalar(at, "lock", "at")
+        moving = [i for i, link in enumerate(self.links) if link.moves]
+        index = moving[joint - 1]
+        link = self.links[index]
+        field = "theta" if link.joint == "revolute" else "d"
+        fixed = link.replace(joint="fixed", **{field: getattr(link, field) + at})
+        links = list(self.links)
+        links[index] = fixed
+        numbers = [n for k, n in enumerate(self.joint_numbers) if k != joint - 1]
+        return Manipulator(links, gravity=list(self.gravity), joint_numbers=numbers)
+
+    def with_payload(self, mass, com=(0.0, 0.0, 0.0)):
+        """A new Manipulator with a point mass added to the last link (never replacing it).
+
+        Parameters
+        ----------
+        mass : float
+            Payload, kg, ≥ 0.
+        com : sequence of 3
+            Where the payload sits, in the last frame, m.
+
+        Examples
+        --------
+        >>> from ledlib import paper_arm
+        >>> robot = paper_arm()
+        >>> robot.with_payload(2.0).links[-1].mass - robot.links[-1].mass
+        2.0
+        """
+        mass = _scalar(mass, "with_payload", "mass")
+        if not isinstance(mass, sp.Basic) and mass < 0:
+            raise LedlibError(f"with_payload: field 'mass': payload {mass} kg is negative")
+        com = _vector(com, "with_payload", "com", (3,))
+        last = self.links[-1]
+        total_mass = last.mass + mass
+        if total_mass == 0:
+            return Manipulator(self.links, gravity=list(self.gravity), joint_numbers=self.joint_numbers)
+        # pseudo-inertias add; recover mass properties of the sum
+        new_com = [(last.mass * c0 + mass * c1) / total_mass for c0, c1 in zip(last.com, com)]
+        inertia = [[last.inertia[i, j] for j in range(3)] for i in range(3)]
+        for body_mass, c in ((last.mass, list(last.com)), (mass, com)):
+            r = [ci - ni for ci, ni in zip(c, new_com)]
+            r2 = sum(x * x for x in r)
+            for i in range(3):
+                for j in range(3):
+                    inertia[i][j] += body_mass * ((r2 if i == j else 0) - r[i] * r[j])
+        links = list(self.links[:-1]) + [last.replace(mass=total_mass, com=new_com, inertia=inertia)]
+        return Manipulator(links, gravity=list(self.gravity), joint_numbers=self.joint_numbers)
+
+    # -- kinematics and inertia --------------------------------------------------------
+    def chain(self):
+        """The numeric arrays the dynamics uses (:class:`ledlib.chain.NumericChain`)."""
+        if self._chain is None:
+            from .chain import NumericChain
+            self._chain = NumericChain(self)
+        return self._chain
+
+    def pseudo_inertia(self, i):
+        """J_i (4, 4) of link i (numbered from 1, fixed links counted) in frame i, paper eq 5.
+
+        >>> from ledlib import paper_arm
+        >>> paper_arm(masses=(1, 2, 3, 4), lengths=(1, 1, 1, 1)).pseudo_inertia(2)[0].tolist()
+        [0.6666666666666666, 0.0, 0.0, -1.0]
+        """
+        if isinstance(i, bool) or not isinstance(i, (int, np.integer)) or not 1 <= i <= len(self.links):
+            raise LedlibError(f"pseudo_inertia: link {i!r} is out of range: this robot has links 1..{len(self.links)}")
+        return self.links[i - 1].pseudo_inertia()
+
+    def fkine(self, q):
+        """Forward kinematics: T_0^i of every frame.
+
+        Parameters
+        ----------
+        q : array_like, (n,) or (N, n)
+            Joint values, rad (revolute) or m (prismatic).
+
+        Returns
+        -------
+        numpy.ndarray, (L + 1, 4, 4) or (N, L + 1, 4, 4)
+            Index i is T_0^i for frame i = 0..L (L links, fixed ones included): index 0 is
+            the base frame, ``[-1]`` (``[:, -1]`` batched) the last frame.
+
+        Examples
+        --------
+        >>> from ledlib import paper_arm
+        >>> robot = paper_arm(lengths=(0.4, 0.4, 0.35, 0.15))
+        >>> robot.fkine([0, 0, 0, 0])[-1][:3, 3].round(3).tolist()
+        [0.9, 0.0, 0.4]
+        """
+        chain = self.chain()
+        Q, single = chain.batch(q, "q")
+        frames = chain.frames(Q)
+        return frames[0] if single else frames
+
+    # -- dynamics (paper eq 4: T = D q̈ + h + C) -------------------------------------------
+    def inertia_matrix(self, q):
+        """D(q), paper eqs 4 and 15: ``D_ik = Σ_{j≥max(i,k)} Tr(U_jk J_j U_ji^T)``.
+
+        Parameters
+        ----------
+        q : array_like, (n,) or (N, n)
+            rad / m.
+
+        Returns
+        -------
+        numpy.ndarray, (n, n) or (N, n, n)
+            kg·m² (revolute rows and columns), kg (prismatic).
+
+        Examples
+        --------
+        >>> from ledlib import paper_arm
+        >>> D = paper_arm().inertia_matrix([0.1, 0.2, 0.3, 0.4])
+        >>> bool(np.allclose(D, D.T)), bool(np.all(np.linalg.eigvalsh(D) > 0))
+        (True, True)
+        """
+        from . import lagrange_euler
+        return self._apply(lagrange_euler.inertia_matrix, q)
+
+    def velocity_terms(self, q, qd):
+        """h(q, q̇), paper eq 3: ``h_i = Σ_k Σ_m h_ikm q̇_k q̇_m`` (Coriolis and centrifugal).
+
+        Parameters
+        ----------
+        q, qd : array_like, (n,) or (N, n)
+            rad, rad/s (m, m/s for prismatic joints).
+
+        Returns
+        -------
+        numpy.ndarray, (n,) or (N, n)
+            N·m (revolute), N (prismatic).
+
+        Examples
+        --------
+        >>> from ledlib import paper_arm
+        >>> paper_arm().velocity_terms([0, 0.5, 0, 0], [0, 0, 0, 0]).tolist()
+        [0.0, 0.0, 0.0, 0.0]
+        """
+        from . import lagrange_euler
+        return self._apply(lagrange_euler.velocity_terms, q, qd)
+
+    def gravity_terms(self, q):
+        """C(q), paper eqs 11–14: ``C_i = −Σ_{j≥i} m_j G U_ji r̄_j``: the **gravity** vector.
+
+        Parameters
+        ----------
+        q : array_like, (n,) or (N, n)
+
+        Returns
+        -------
+        numpy.ndarray, (n,) or (N, n)
+            N·m (revolute), N (prismatic).
+
+        Examples
+        --------
+        >>> from ledlib import paper_arm
+        >>> float(paper_arm().gravity_terms([0.3, 0.2, 0.1, 0.0])[0])  # joint 1 axis is vertical
+        0.0
+        """
+        from . import lagrange_euler
+        return self._apply(lagrange_euler.gravity_terms, q)
+
+    def u_matrices(self, q):
+        """U_ij = ∂T_0^i/∂q_j for the moving links, paper eqs 11–15.
+
+        Returns
+        -------
+        numpy.ndarray, (n, n, 4, 4) or (N, n, n, 4, 4)
+            ``[i-1, j-1]`` is U_ij (zero for j > i); i, j count moving joints.
+
+        Examples
+        --------
+        >>> from ledlib import paper_arm
+        >>> paper_arm().u_matrices([0, 0, 0, 0]).shape
+        (4, 4, 4, 4)
+        """
+        from . import lagrange_euler
+        return self._apply(lagrange_euler.u_matrices, q)
+
+    def u2_matrices(self, q):
+        """U_ijk = ∂U_ij/∂q_k, the second derivatives in the paper's h_ikm.
+
+        Returns
+        -------
+        numpy.ndarray, (n, n, n, 4, 4) or (N, n, n, n, 4, 4)
+            ``[i-1, j-1, k-1]`` is U_ijk.
+
+        Examples
+        --------
+        >>> from ledlib import paper_arm
+        >>> paper_arm().u2_matrices([0, 0, 0, 0]).shape
+        (4, 4, 4, 4, 4)
+        """
+        from . import lagrange_euler
+        return self._apply(lagrange_euler.u2_matrices, q)
+
+    def christoffel(self, q):
+        """h_ikm = Σ_{j≥max(i,k,m)} Tr(U_jkm J_j U_ji^T), paper eq 3.
+
+        Returns
+        -------
+        numpy.ndarray, (n, n, n) or (N, n, n, n)
+            ``[i-1, k-1, m-1]`` is h_ikm, kg·m²; symmetric in k and m.
+
+        Examples
+        --------
+        >>> from ledlib import paper_arm
+        >>> H = paper_arm().christoffel([0.1, 0.2, 0.3, 0.4])
+        >>> bool(np.allclose(H, H.transpose(0, 2, 1)))
+        True
+        """
+        from . import lagrange_euler
+        return self._apply(lagrange_euler.christoffel, q)
+
+    def inverse_dynamics(self, q, qd, qdd, method="lagrange-euler"):
+        """Joint forces T = D(q) q̈ + h(q, q̇) + C(q), paper eq 4.
+
+        Parameters
+        ----------
+        q, qd, qdd : array_like, (n,) or (N, n), same shape
+            rad, rad/s, rad/s² (m, m/s, m/s² for prismatic joints).
+        method : {"lagrange-euler", "newton-euler"}
+            The paper's trace formulas, or the independent recursive Newton–Euler.
+
+        Returns
+        -------
+        numpy.ndarray, (n,) or (N, n)
+            N·m (revolute), N (prismatic).
+
+        Examples
+        --------
+        >>> from ledlib import paper_arm
+        >>> robot = paper_arm()
+        >>> q, qd, qdd = [0.1, 0.2, 0.3, 0.4], [1, -1, 0.5, 2], [0.3, 0.1, -2, 1]
+        >>> le = robot.inverse_dynamics(q, qd, qdd)
+        >>> ne = robot.inverse_dynamics(q, qd, qdd, method="newton-euler")
+        >>> bool(np.allclose(le, ne))
+        True
+        """
+        if method == "lagrange-euler":
+            from . import lagrange_euler
+            return self._apply(lagrange_euler.inverse_dynamics, q, qd, qdd)
+        if method == "newton-euler":
+            from . import newton_euler
+            return self._apply(newton_euler.inverse_dynamics, q, qd, qdd)
+        raise LedlibError(f"inverse_dynamics: method {method!r} is not 'lagrange-euler' or 'newton-euler'")
+
+    def forward_dynamics(self, q, qd, tau):
+        """Joint accelerations q̈ = D⁻¹ (T − h − C).
+
+        Parameters
+        ----------
+        q, qd, tau : array_like, (n,) or (N, n), same shape
+            rad, rad/s, N·m (m, m/s, N for prismatic joints).
+
+        Returns
+        -------
+        numpy.ndarray, (n,) or (N, n)
+            rad/s² (m/s²).
+
+        Examples
+        --------
+        >>> from ledlib import paper_arm
+        >>> robot = paper_arm()
+        >>> q, qd, qdd = [0.1, 0.2, 0.3, 0.4], [1, -1, 0.5, 2], [0.3, 0.1, -2, 1]
+        >>> tau = robot.inverse_dynamics(q, qd, qdd)
+        >>> robot.forward_dynamics(q, qd, tau).round(9).tolist()
+        [0.3, 0.1, -2.0, 1.0]
+        """
+        from . import newton_euler
+        return self._apply(newton_euler.forward_dynamics, q, qd, tau)
+
+    def _apply(self, function, *arrays):
+        chain = self.chain()
+        names = ("q", "qd", "qdd")[: len(arrays)] if function.__name__ != "forward_dynamics" else ("q", "qd", "tau")
+        batches = [chain.batch(x, name) for x, name in zip(arrays, names)]
+        shapes = {b.shape for b, _ in batches}
+        if len(shapes) > 1:
+            given = ", ".join(f"{name} {np.shape(x)}" for x, name in zip(arrays, names))
+            raise LedlibError(f"mismatched shapes: {given}; all must be (n,) or the same (N, n)")
+        result = function(chain, *(b for b, _ in batches))
+        return result[0] if batches[0][1] else result
+
+    def __repr__(self):
+        kinds = "".join({"revolute": "R", "prismatic": "P", "fixed": "F"}[link.joint] for link in self.links)
+        return f"Manipulator({kinds}, n={self.n}, joints={self.joint_numbers})"
