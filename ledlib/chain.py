@@ -56,6 +56,9 @@ class NumericChain:
         self.revolute = np.array([links[i].joint == "revolute" for i in self.moving], dtype=bool)
         self.Q = np.array([Q_REVOLUTE if r else Q_PRISMATIC for r in self.revolute]).reshape(self.n, 4, 4)
         self.gravity = np.asarray(robot.gravity, dtype=float)
+        # C_i = A_i with θ_i = 0 (and d_i = 0 for a prismatic joint, whose d moves)
+        self._rest = [dh_matrix(link.a, link.alpha, 0.0 if link.joint == "prismatic" else link.d, 0.0)
+                      for link in links]
         self.J = self._lumped_pseudo_inertias(links)
         self.mass = self.J[:, 3, 3].copy()
         self.com = np.zeros((self.n, 3))
@@ -100,11 +103,29 @@ class NumericChain:
         return np.atleast_2d(array), array.ndim == 1
 
     def frames(self, q):
-        """T_0^i for every frame, ``(N, L + 1, 4, 4)``, from joint values ``q`` (N, n)."""
+        """T_0^i for every frame, ``(N, L + 1, 4, 4)``, from joint values ``q`` (N, n).
+
+        Uses the structure of ``A_i = Rot_z(θ_i) · C_i``: right-multiplying by ``Rot_z`` mixes
+        only the first two columns, and the constant rest ``C_i`` is one matrix product for
+        all samples at once.
+        """
         N = q.shape[0]
-        theta = np.broadcast_to(self.theta, (N, self.n_links)).copy()
-        d = np.broadcast_to(self.d, (N, self.n_links)).copy()
-        theta[:, self.moving[self.revolute]] += q[:, self.revolute]
-        d[:, self.moving[~self.revolute]] += q[:, ~self.revolute]
-        A = dh_matrix(self.a, self.alpha, d, theta)  # (N, L, 4, 4)
-        return chain_frames([A[:, i] for i in range(self.n_links)])
+        frames = np.empty((N, self.n_links + 1, 4, 4))
+        frames[:, 0] = np.eye(4)
+        current = np.broadcast_to(np.eye(4), (N, 4, 4))
+        joint = 0
+        for i, kind in enumerate(self.kinds):
+            theta = self.theta[i] + (q[:, joint] if kind == "revolute" else 0.0)
+            c, s = np.cos(theta), np.sin(theta)
+            rotated = np.empty((N, 4, 4))
+            if np.ndim(c):
+                c, s = c[:, None], s[:, None]
+            rotated[:, :, 0] = c * current[:, :, 0] + s * current[:, :, 1]
+            rotated[:, :, 1] = c * current[:, :, 1] - s * current[:, :, 0]
+            rotated[:, :, 2:] = current[:, :, 2:]
+            if kind == "prismatic":
+                rotated[:, :, 3] += (self.d[i] + q[:, joint])[:, None] * rotated[:, :, 2]
+            current = (rotated.reshape(4 * N, 4) @ self._rest[i]).reshape(N, 4, 4)
+            frames[:, i + 1] = current
+            joint += kind != "fixed"
+        return frames

@@ -6,47 +6,45 @@ acts, the paper's derivative matrices are
     U_ij  = T_0^{j−1} Q_j T_{j−1}^i = Δ_j T_i                (j ≤ i, else 0)
     U_ijk = Δ_min(j,k) Δ_max(j,k) T_i                        (j, k ≤ i, else 0)
 
-where ``Δ_j = M_j Q_j M_j^{-1}`` is joint j's derivative operator in the base frame. Then
+where ``Δ_j = M_j Q_j M_j^{-1}`` is joint j's derivative operator in the base frame: for a
+revolute joint with axis z through point p, ``Δ = [[skew(z), p × z], [0, 0]]``; for a
+prismatic one ``Δ = [[0, z], [0, 0]]``. Then
 
     D_ik  = Σ_{j≥max(i,k)}   Tr(U_jk  J_j U_ji^T)
     h_ikm = Σ_{j≥max(i,k,m)} Tr(U_jkm J_j U_ji^T),   h_i = Σ_k Σ_m h_ikm q̇_k q̇_m
     C_i   = −Σ_{j≥i} m_j G U_ji r̄_j,                   G = (g_x, g_y, g_z, 0)
 
 All functions take a :class:`~ledlib.chain.NumericChain` and inputs of shape (N, n) and work
-on every sample at once (no Python loop over samples; h_ikm is formed in blocks of samples
-to bound memory). Indices in the returned arrays are 0-based: ``D[:, i-1, k-1]`` is D_ik.
+on every sample at once (no Python loop over samples). Indices in the returned arrays are 0-based: ``D[:, i-1, k-1]`` is D_ik.
 """
 
 import numpy as np
 
-from .dh import rigid_inverse
-
-#: Samples per block when the (N, n, n, n, 4, 4) array of U_ijk would be large.
-BLOCK = 2048
-
-
-def _frames(chain, q):
-    """Moving-link frames T_i (N, n, 4, 4) and joint operators Δ_j (N, n, 4, 4)."""
-    frames = chain.frames(q)
+def joint_operators(chain, frames):
+    """Moving-link frames T_i and joint operators Δ_j, both (N, n, 4, 4), from all frames."""
     T = frames[:, chain.moving + 1]
     M = frames[:, chain.moving]
-    delta = M @ chain.Q @ rigid_inverse(M)
+    z, p = M[..., :3, 2], M[..., :3, 3]
+    delta = np.zeros(T.shape)
+    for j, revolute in enumerate(chain.revolute):
+        if revolute:
+            zj = z[:, j]
+            delta[:, j, 0, 1], delta[:, j, 0, 2], delta[:, j, 1, 2] = -zj[:, 2], zj[:, 1], -zj[:, 0]
+            delta[:, j, 1, 0], delta[:, j, 2, 0], delta[:, j, 2, 1] = zj[:, 2], -zj[:, 1], zj[:, 0]
+            delta[:, j, :3, 3] = np.cross(p[:, j], zj)
+        else:
+            delta[:, j, :3, 3] = z[:, j]
     return T, delta
 
 
-def _lower(n):
-    """mask[i, j] = j ≤ i."""
-    return np.tri(n, dtype=bool)
-
-
 def _u_from(T, delta):
-    U = np.einsum("njab,nibc->nijac", delta, T)
-    return U * _lower(T.shape[1])[None, :, :, None, None]
+    U = delta[:, None] @ T[:, :, None]  # [n, i, j] = Δ_j T_i
+    return U * np.tri(T.shape[1], dtype=bool)[None, :, :, None, None]
 
 
 def u_matrices(chain, q):
     """U_ij for every moving link i and joint j: (N, n, n, 4, 4), ``[:, i-1, j-1]``."""
-    return _u_from(*_frames(chain, q))
+    return _u_from(*joint_operators(chain, chain.frames(q)))
 
 
 def _pair_operators(delta):
@@ -58,37 +56,68 @@ def _pair_operators(delta):
 
 def u2_matrices(chain, q):
     """U_ijk = ∂U_ij/∂q_k: (N, n, n, n, 4, 4), ``[:, i-1, j-1, k-1]``."""
-    T, delta = _frames(chain, q)
-    U2 = np.einsum("njkab,nibc->nijkac", _pair_operators(delta), T)
+    T, delta = joint_operators(chain, chain.frames(q))
+    U2 = _pair_operators(delta)[:, None] @ T[:, :, None, None]
     n = chain.n
     i, j, k = np.meshgrid(np.arange(n), np.arange(n), np.arange(n), indexing="ij")
-    mask = (j <= i) & (k <= i)
-    return U2 * mask[None, ..., None, None]
+    return U2 * ((j <= i) & (k <= i))[None, ..., None, None]
 
 
-def _weighted_u(chain, q):
-    """U_ji and U_ji J_j, both (N, n, n, 4, 4)."""
-    U = u_matrices(chain, q)
-    return U, U @ chain.J[None, :, None]
+def _trace_products(A, UJ):
+    """Σ_j Tr(A_j… J_j U_ji^T) given A (N, j, …, 4, 4) and UJ = U J (N, j, i, 4, 4)."""
+    N, n = UJ.shape[:2]
+    A = A.reshape(N, n, -1, 16)
+    return np.einsum("njxa,njia->nix", A, UJ.reshape(N, n, n, 16))
 
 
 def inertia_matrix(chain, q):
     """D(q): (N, n, n), kg·m² (paper eq 15)."""
-    U, UJ = _weighted_u(chain, q)
-    return np.einsum("njkab,njiab->nik", U, UJ)
+    U = u_matrices(chain, q)
+    return _trace_products(U, U @ chain.J[None, :, None])
 
 
 def christoffel(chain, q):
     """h_ikm: (N, n, n, n), ``[:, i-1, k-1, m-1]``, kg·m² (paper eq 3)."""
-    n = chain.n
-    out = np.empty((q.shape[0], n, n, n))
-    for start in range(0, q.shape[0], BLOCK):
-        part = q[start:start + BLOCK]
-        U2 = u2_matrices(chain, part).reshape(len(part), n, n * n, 16)  # [j, (k, m), ab]
-        _, UJ = _weighted_u(chain, part)
-        UJ = UJ.reshape(len(part), n, n, 16)  # [j, i, ab]
-        out[start:start + BLOCK] = np.einsum("njxa,njia->nix", U2, UJ).reshape(len(part), n, n, n)
-    return out
+    U = u_matrices(chain, q)
+    return _trace_products(u2_matrices(chain, q), U @ chain.J[None, :, None]).reshape((len(q),) + (chain.n,) * 3)
+
+
+def _velocity_products(delta, qd):
+    """W_i = Σ_{j,k≤i} q̇_j q̇_k Δ_min(j,k) Δ_max(j,k), (N, n, 4, 4), by a recursion over i.
+
+    ``W_i = S_i + 2 P_i`` with ``S_i = Σ_{j≤i} q̇_j² Δ_j²`` and ``P_i = Σ_{j<k≤i} q̇_j q̇_k Δ_j Δ_k``;
+    ``Ω_i = Σ_{j≤i} q̇_j Δ_j`` carries the sum of the earlier joints.
+    """
+    W = np.empty(delta.shape)
+    omega = S = P = 0.0
+    for i in range(delta.shape[1]):
+        rate = qd[:, i, None, None]
+        Di = delta[:, i]
+        P = P + (omega @ Di if i else 0.0) * rate
+        S = S + (Di @ Di) * rate**2
+        omega = omega + Di * rate
+        W[:, i] = S + 2 * P
+    return W
+
+
+def _gravity(chain, U):
+    G = np.append(chain.gravity, 0.0)
+    return -np.einsum("njib,jb->ni", np.einsum("a,njiab->njib", G, U), chain.J[:, :, 3])
+
+
+def _terms(chain, q, qd=None):
+    """D, h (if q̇ given) and C from one evaluation of the frames and U_ij."""
+    T, delta = joint_operators(chain, chain.frames(q))
+    U = _u_from(T, delta)
+    UJ = U @ chain.J[None, :, None]
+    D = _trace_products(U, UJ)
+    C = _gravity(chain, U)
+    if qd is None:
+        return D, None, C
+    # Σ_km U_ikm q̇_k q̇_m = W_i T_i: the velocities contracted before the trace (O(n³), not O(n⁴))
+    accel_like = _velocity_products(delta, qd) @ T
+    h = _trace_products(accel_like[:, :, None], UJ)[..., 0]
+    return D, h, C
 
 
 def velocity_terms(chain, q, qd):
@@ -97,26 +126,15 @@ def velocity_terms(chain, q, qd):
     Contracts the velocities before the trace, ``h_i = Σ_j Tr((Σ_km U_jkm q̇_k q̇_m) J_j U_ji^T)``,
     which equals ``Σ_km h_ikm q̇_k q̇_m`` at O(n³) instead of O(n⁴) cost per sample.
     """
-    T, delta = _frames(chain, q)
-    n = chain.n
-    pair = _pair_operators(delta)  # (N, j, k, 4, 4)
-    weights = qd[:, :, None] * qd[:, None, :]
-    # W_i = Σ_{j,k ≤ i} q̇_j q̇_k Δ_min Δ_max: cumulative over the leading block
-    lower = _lower(n)
-    W = np.einsum("ijk,njk,njkab->niab", lower[:, :, None] & lower[:, None, :], weights, pair)
-    accel_like = W @ T  # Σ_jk U_ijk q̇_j q̇_k, (N, i, 4, 4)
-    U = _u_from(T, delta)
-    return np.einsum("njab,njiab->ni", accel_like @ chain.J[None], U)
+    return _terms(chain, q, qd)[1]
 
 
 def gravity_terms(chain, q):
-    """C(q): (N, n), N·m (paper eqs 11–14). Uses ``m_j r̄_j = J_j[:, 3]``."""
-    U = u_matrices(chain, q)
-    G = np.append(chain.gravity, 0.0)
-    return -np.einsum("a,njiab,jb->ni", G, U, chain.J[:, :, 3])
+    """C(q): (N, n), N·m (paper eqs 11–14). Uses ``m_j r̄_j = J_j[:3, 3]``."""
+    return _gravity(chain, u_matrices(chain, q))
 
 
 def inverse_dynamics(chain, q, qd, qdd):
     """T = D q̈ + h + C: (N, n), N·m (paper eq 4)."""
-    D = inertia_matrix(chain, q)
-    return np.einsum("nik,nk->ni", D, qdd) + velocity_terms(chain, q, qd) + gravity_terms(chain, q)
+    D, h, C = _terms(chain, q, qd)
+    return (D @ qdd[:, :, None])[..., 0] + h + C

@@ -3,7 +3,8 @@
 Independent of the U-matrix machinery: it propagates angular velocity, angular acceleration
 and linear acceleration outwards from the base, then forces and moments inwards, all in base
 coordinates, with moments taken about the base origin. Gravity enters as an upward
-acceleration of the base. Every operation acts on all samples at once.
+acceleration of the base. Vectors are held as (3, N) arrays so every operation runs over all
+samples at once on contiguous memory.
 """
 
 import numpy as np
@@ -12,12 +13,13 @@ from .lagrange_euler import inertia_matrix
 
 
 def _cross(a, b):
-    """Row-wise cross product of (N, 3) arrays (faster than numpy.cross for small rows)."""
-    return np.stack([
-        a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
-        a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
-        a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0],
-    ], axis=1)
+    """Cross products of (3, N) arrays, column by column."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+def _columns(frames, index, column):
+    """Column ``column`` (3 rows) of the frames at ``index``: (len(index), 3, N)."""
+    return np.ascontiguousarray(frames[:, index][:, :, :3, column].transpose(1, 2, 0))
 
 
 def inverse_dynamics(chain, q, qd, qdd):
@@ -33,44 +35,43 @@ def inverse_dynamics(chain, q, qd, qdd):
     """
     N, n = q.shape
     frames = chain.frames(q)
-    T = frames[:, chain.moving + 1]  # frame of moving link p
-    M = frames[:, chain.moving]      # frame in which joint p acts
-    axis, pivot = M[:, :, :3, 2], M[:, :, :3, 3]
-    origin, R = T[:, :, :3, 3], T[:, :, :3, :3]
-    com = origin + np.einsum("npab,pb->npa", R, chain.com)
-    inertia = R @ chain.inertia[None] @ np.swapaxes(R, -1, -2)
+    link = chain.moving + 1
+    axis, pivot = _columns(frames, chain.moving, 2), _columns(frames, chain.moving, 3)
+    origin = _columns(frames, link, 3)
+    R = np.ascontiguousarray(frames[:, link, :3, :3].transpose(1, 2, 3, 0))  # (n, 3, 3, N)
+    qd, qdd = qd.T, qdd.T
 
-    w = np.zeros((N, 3))
-    wd = np.zeros((N, 3))
-    acc, ref = np.tile(-chain.gravity, (N, 1)), np.zeros((N, 3))  # acceleration of point `ref`
-    force, moment = np.empty((N, n, 3)), np.empty((N, n, 3))
+    w, wd = np.zeros((3, N)), np.zeros((3, N))
+    acc, ref = np.repeat(-chain.gravity[:, None], N, axis=1), np.zeros((3, N))  # acceleration of point `ref`
+    force, moment = [], []
     for p in range(n):
-        z, o = axis[:, p], pivot[:, p]
-        acc_o = acc + _cross(wd, o - ref) + _cross(w, _cross(w, o - ref))  # point o on link p-1
+        z, o = axis[p], pivot[p]
+        arm = o - ref
+        acc = acc + _cross(wd, arm) + _cross(w, _cross(w, arm))  # point o, as a point of link p-1
         if chain.revolute[p]:
-            w_new = w + z * qd[:, p:p + 1]
-            wd = wd + z * qdd[:, p:p + 1] + _cross(w, z * qd[:, p:p + 1])
-            w = w_new
+            wd = wd + z * qdd[p] + _cross(w, z * qd[p])
+            w = w + z * qd[p]
         else:
-            acc_o = acc_o + 2 * _cross(w, z * qd[:, p:p + 1]) + z * qdd[:, p:p + 1]
-        acc, ref = acc_o, o
-        r = com[:, p] - o
-        acc_com = acc + _cross(wd, r) + _cross(w, _cross(w, r))
-        force[:, p] = chain.mass[p] * acc_com
-        Iw = np.einsum("nab,nb->na", inertia[:, p], w)
-        moment[:, p] = (np.einsum("nab,nb->na", inertia[:, p], wd) + _cross(w, Iw)
-                        + _cross(com[:, p], force[:, p]))  # about the base origin
+            acc = acc + 2 * _cross(w, z * qd[p]) + z * qdd[p]
+        ref = o
+        Rp = R[p]
+        r = Rp[:, 0] * chain.com[p, 0] + Rp[:, 1] * chain.com[p, 1] + Rp[:, 2] * chain.com[p, 2] + origin[p] - o
+        f = chain.mass[p] * (acc + _cross(wd, r) + _cross(w, _cross(w, r)))
+        # inertia about the centre of mass in base axes: R I R^T, applied as R (I (R^T v))
+        w_local = Rp[0] * w[0] + Rp[1] * w[1] + Rp[2] * w[2]
+        wd_local = Rp[0] * wd[0] + Rp[1] * wd[1] + Rp[2] * wd[2]
+        Iw, Iwd = chain.inertia[p] @ w_local, chain.inertia[p] @ wd_local
+        to_base = lambda v, Rp=Rp: Rp[:, 0] * v[0] + Rp[:, 1] * v[1] + Rp[:, 2] * v[2]  # noqa: E731
+        force.append(f)
+        moment.append(to_base(Iwd) + _cross(w, to_base(Iw)) + _cross(r + o, f))  # about the base origin
 
-    tau = np.empty((N, n))
-    f, m = np.zeros((N, 3)), np.zeros((N, 3))
+    tau = np.empty((n, N))
+    f, m = 0.0, 0.0
     for p in range(n - 1, -1, -1):
-        f, m = f + force[:, p], m + moment[:, p]
-        z = axis[:, p]
-        if chain.revolute[p]:
-            tau[:, p] = np.einsum("na,na->n", z, m - _cross(pivot[:, p], f))
-        else:
-            tau[:, p] = np.einsum("na,na->n", z, f)
-    return tau
+        f, m = f + force[p], m + moment[p]
+        z = axis[p]
+        tau[p] = np.sum(z * (m - _cross(pivot[p], f)), axis=0) if chain.revolute[p] else np.sum(z * f, axis=0)
+    return tau.T
 
 
 def forward_dynamics(chain, q, qd, tau):

@@ -16,6 +16,8 @@ from . import inertia as _inertia
 from .errors import LedlibError
 
 JOINT_KINDS = ("revolute", "prismatic", "fixed")
+#: Samples per call of a numeric kernel: small enough that its work arrays stay in cache.
+SAMPLE_BLOCK = 4096
 
 
 def _scalar(value, where, field):
@@ -306,10 +308,7 @@ class Manipulator:
         >>> robot.fkine([0, 0, 0, 0])[-1][:3, 3].round(3).tolist()
         [0.9, 0.0, 0.4]
         """
-        chain = self.chain()
-        Q, single = chain.batch(q, "q")
-        frames = chain.frames(Q)
-        return frames[0] if single else frames
+        return self._apply(type(self.chain()).frames, q)
 
     # -- dynamics (paper eq 4: T = D q̈ + h + C) -------------------------------------------
     def inertia_matrix(self, q):
@@ -372,8 +371,9 @@ class Manipulator:
         Examples
         --------
         >>> from ledlib import paper_arm
-        >>> float(paper_arm().gravity_terms([0.3, 0.2, 0.1, 0.0])[0])  # joint 1 axis is vertical
-        0.0
+        >>> C = paper_arm().gravity_terms([0.3, 0.2, 0.1, 0.0])
+        >>> bool(abs(C[0]) < 1e-12)  # joint 1's axis is vertical: no gravity torque
+        True
         """
         from . import lagrange_euler
         return self._apply(lagrange_euler.gravity_terms, q)
@@ -486,17 +486,21 @@ class Manipulator:
         [0.3, 0.1, -2.0, 1.0]
         """
         from . import newton_euler
-        return self._apply(newton_euler.forward_dynamics, q, qd, tau)
+        return self._apply(newton_euler.forward_dynamics, q, qd, tau, names=("q", "qd", "tau"))
 
-    def _apply(self, function, *arrays):
+    def _apply(self, function, q, *rates, names=("q", "qd", "qdd")):
+        """Check the inputs, run a numeric kernel over blocks of samples, undo the batching."""
         chain = self.chain()
-        names = ("q", "qd", "qdd")[: len(arrays)] if function.__name__ != "forward_dynamics" else ("q", "qd", "tau")
-        batches = [chain.batch(x, name) for x, name in zip(arrays, names)]
-        shapes = {b.shape for b, _ in batches}
-        if len(shapes) > 1:
-            given = ", ".join(f"{name} {np.shape(x)}" for x, name in zip(arrays, names))
+        inputs = (q, *rates)
+        batches = [chain.batch(x, name) for x, name in zip(inputs, names)]
+        if len({b.shape for b, _ in batches}) > 1:
+            given = ", ".join(f"{name} {np.shape(x)}" for x, name in zip(inputs, names))
             raise LedlibError(f"mismatched shapes: {given}; all must be (n,) or the same (N, n)")
-        result = function(chain, *(b for b, _ in batches))
+        arrays = [b for b, _ in batches]
+        # cache-sized blocks of samples: each kernel is vectorised over a block
+        blocks = [function(chain, *(x[start:start + SAMPLE_BLOCK] for x in arrays))
+                  for start in range(0, len(arrays[0]), SAMPLE_BLOCK)]
+        result = blocks[0] if len(blocks) == 1 else np.concatenate(blocks)
         return result[0] if batches[0][1] else result
 
     def __repr__(self):
