@@ -12,4 +12,4 @@ from .errors import LedlibError
 from .paper import paper_arm
 from .robot import Link, Manipulator
 
-__all__ = ["Link", "Manipulator", "LedlibError", "load_robot", "paper_arm"]
+__all__ = ["LedlibError", "Link", "Manipulator", "load_robot", "paper_arm"]

@@ -80,8 +80,9 @@ def cost_by_joints(joint_counts=(1, 2, 4, 6, 8), samples=2000, repeat=3):
         q, qd, qdd = _motion(n, samples)
         row = {"joints": n}
         for method in ("lagrange-euler", "newton-euler"):
-            seconds = best_time(lambda m=method: robot.inverse_dynamics(q, qd, qdd, method=m), repeat)
-            row[method.replace("-", "_") + "_us"] = seconds / samples * 1e6
+            def call(robot=robot, q=q, qd=qd, qdd=qdd, method=method):
+                return robot.inverse_dynamics(q, qd, qdd, method=method)
+            row[method.replace("-", "_") + "_us"] = best_time(call, repeat) / samples * 1e6
         rows.append(row)
     return pd.DataFrame(rows)
 

@@ -7,7 +7,7 @@ validated, precomputed form of it.
 
 import numpy as np
 
-from .dh import Q_PRISMATIC, Q_REVOLUTE, chain_frames, dh_matrix
+from .dh import Q_PRISMATIC, Q_REVOLUTE, dh_matrix
 from .errors import LedlibError
 from .inertia import mass_properties
 
@@ -70,7 +70,7 @@ class NumericChain:
     def _lumped_pseudo_inertias(self, links):
         J = np.zeros((self.n, 4, 4))
         owner, to_owner = -1, np.eye(4)  # moving link a fixed link is attached to, and T_owner^k
-        for i, link in enumerate(links):
+        for _i, link in enumerate(links):
             if link.moves:
                 owner += 1
                 to_owner = np.eye(4)

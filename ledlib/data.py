@@ -23,6 +23,7 @@ physical consistency. Every error names the file, the link and the field.
 
 import math
 import tomllib
+import warnings
 from pathlib import Path
 
 from .errors import LedlibError
@@ -39,6 +40,8 @@ _SHAPES = {
     "explicit": ("mass_kg", "com_m", "inertia_kg_m2"),
 }
 _OPTIONAL = ("name", "physical_check", "note")
+#: Link's field names in its messages -> the file's keys.
+_FILE_KEYS = {"mass": "mass_kg", "com": "com_m", "inertia": "inertia_kg_m2"}
 
 
 def resolve(path):
@@ -77,11 +80,33 @@ def _number(entry, key, where):
     return float(value)
 
 
+def _numbers(entry, key, where, shape):
+    """A nested list of numbers of the given shape (3,) or (3, 3), as lists of floats."""
+    value = entry[key]
+
+    def fits(x, dims):
+        return not dims or (isinstance(x, list) and len(x) == dims[0] and all(fits(y, dims[1:]) for y in x))
+
+    if not fits(value, shape):
+        raise LedlibError(f"{where}: field '{key}': expected {' x '.join(map(str, shape))} numbers, got {value!r}")
+    if len(shape) == 1:
+        return [_number({key: x}, key, where) for x in value]
+    return [[_number({key: x}, key, where) for x in row] for row in value]
+
+
+def _located(where, message):
+    """``message`` prefixed by ``where`` (file and link) unless it already starts with it."""
+    text = str(message)
+    for field, key in _FILE_KEYS.items():
+        text = text.replace(f"field '{field}'", f"field '{key}'")
+    return text if text.startswith(where) else f"{where}: {text}"
+
+
 def _link(entry, where):
     if not isinstance(entry, dict):
         raise LedlibError(f"{where}: expected a table of link fields, got {entry!r}")
     shape = entry.get("shape")
-    if shape is not None and shape not in _SHAPES:
+    if shape is not None and (not isinstance(shape, str) or shape not in _SHAPES):
         raise LedlibError(f"{where}: field 'shape': {shape!r} is not one of {', '.join(_SHAPES)}")
     required = _DH + _SHAPES.get(shape, ())
     missing = [key for key in required if key not in entry]
@@ -95,20 +120,39 @@ def _link(entry, where):
               d=_number(entry, "d_m", where), theta=math.radians(_number(entry, "theta_deg", where)))
     try:
         if shape == "rod":
-            mass = _number(entry, "mass_kg", where)
-            com, inertia = rod(mass, _number(entry, "length_m", where), entry["axis"])
+            mass, length = _number(entry, "mass_kg", where), _number(entry, "length_m", where)
+            if length <= 0:
+                raise LedlibError(f"{where}: field 'length_m': {length} m is not positive")
+            com, inertia = rod(mass, length, entry["axis"])
         elif shape == "box_section":
             mass, com, inertia = box_section(*(_number(entry, k, where) for k in _SHAPES[shape][:-1]),
                                              axis=entry["axis"])
         else:
-            mass, com, inertia = _number(entry, "mass_kg", where), entry["com_m"], entry["inertia_kg_m2"]
-    except ValueError as err:
-        raise LedlibError(f"{where}: {err}") from None
+            mass, com, inertia = (_number(entry, "mass_kg", where), _numbers(entry, "com_m", where, (3,)),
+                                  _numbers(entry, "inertia_kg_m2", where, (3, 3)))
+    except ValueError as err:  # LedlibError included: one "file: link i" prefix, not two
+        raise LedlibError(_located(where, err)) from None
     check = entry.get("physical_check", True)
     if not isinstance(check, bool):
         raise LedlibError(f"{where}: field 'physical_check': {check!r} is not true or false")
-    return Link(**dh, joint=entry["joint"], mass=mass, com=com, inertia=inertia,
-                name=entry.get("name", where), physical_check=check)
+    name = entry.get("name", where)
+    if not isinstance(name, str):
+        raise LedlibError(f"{where}: field 'name': {name!r} is not a string")
+    # the link's own name must not hide the file and the entry: Link's errors and warnings
+    # are re-raised naming both, with the file's keys
+    try:
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            link = Link(**dh, joint=entry["joint"], mass=mass, com=com, inertia=inertia, name=name,
+                        physical_check=check)
+    except LedlibError as err:
+        raise LedlibError(_located(where, err)) from None
+    for warning in caught:
+        if warning.category is UserWarning:
+            warnings.warn(_located(where, warning.message), UserWarning, stacklevel=4)
+        else:
+            warnings.warn_explicit(warning.message, warning.category, warning.filename, warning.lineno)
+    return link
 
 
 def robot_from_dict(doc, source="robot"):

@@ -36,7 +36,7 @@ def dh_matrix(a, alpha, d, theta):
     a, alpha, d, theta = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (a, alpha, d, theta)))
     ct, st = np.cos(theta), np.sin(theta)
     ca, sa = np.cos(alpha), np.sin(alpha)
-    A = np.zeros(theta.shape + (4, 4))
+    A = np.zeros((*theta.shape, 4, 4))
     A[..., 0, 0], A[..., 0, 1], A[..., 0, 2], A[..., 0, 3] = ct, -st * ca, st * sa, a * ct
     A[..., 1, 0], A[..., 1, 1], A[..., 1, 2], A[..., 1, 3] = st, ct * ca, -ct * sa, a * st
     A[..., 2, 1], A[..., 2, 2], A[..., 2, 3] = sa, ca, d
@@ -64,7 +64,7 @@ def chain_frames(transforms):
     array([2., 0., 0.])
     """
     shape = np.broadcast_shapes(*(np.shape(A) for A in transforms)) if transforms else (4, 4)
-    frames = np.empty(shape[:-2] + (len(transforms) + 1, 4, 4))
+    frames = np.empty((*shape[:-2], len(transforms) + 1, 4, 4))
     frames[..., 0, :, :] = np.eye(4)
     for i, A in enumerate(transforms):
         frames[..., i + 1, :, :] = frames[..., i, :, :] @ A

@@ -232,7 +232,9 @@ def consistency_problems(mass, inertia, tol=1e-9):
 
     J_i is positive semidefinite exactly when the mass is non-negative and the inertia
     tensor is symmetric with principal moments that are non-negative and obey the triangle
-    inequality ``I_a + I_b >= I_c``.
+    inequality ``I_a + I_b >= I_c``. A body of zero mass must also have zero inertia (every
+    moment is an integral over dm); its J would be semidefinite but describes no body, and
+    Newton–Euler, which works from mass properties, would ignore that inertia.
 
     Parameters
     ----------
@@ -262,7 +264,10 @@ def consistency_problems(mass, inertia, tol=1e-9):
         return problems
     moments = np.sort(np.linalg.eigvalsh(inertia))
     shown = ", ".join(f"{m:.6g}" for m in moments)
-    if moments[0] < -tol * scale:
+    if mass == 0 and np.any(inertia != 0):
+        # every moment is an integral over dm: a body without mass has no inertia
+        problems.append(("inertia", f"principal moments ({shown}) kg·m² on a body of zero mass"))
+    elif moments[0] < -tol * scale:
         problems.append(("inertia", f"principal moments ({shown}) kg·m² include a negative one"))
     elif moments[0] + moments[1] < moments[2] - tol * scale:
         problems.append((

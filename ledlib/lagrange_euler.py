@@ -15,10 +15,12 @@ prismatic one ``Δ = [[0, z], [0, 0]]``. Then
     C_i   = −Σ_{j≥i} m_j G U_ji r̄_j,                   G = (g_x, g_y, g_z, 0)
 
 All functions take a :class:`~ledlib.chain.NumericChain` and inputs of shape (N, n) and work
-on every sample at once (no Python loop over samples). Indices in the returned arrays are 0-based: ``D[:, i-1, k-1]`` is D_ik.
+on every sample at once (no Python loop over samples). Indices in the returned arrays are
+0-based: ``D[:, i-1, k-1]`` is D_ik.
 """
 
 import numpy as np
+
 
 def joint_operators(chain, frames):
     """Moving-link frames T_i and joint operators Δ_j, both (N, n, 4, 4), from all frames."""

@@ -63,7 +63,7 @@ def paper_arm(masses=None, lengths=None, payload=0.0, gravity=9.81):
         from .errors import LedlibError
         raise LedlibError(f"paper_arm: needs 4 masses and 4 lengths, got {len(masses)} and {len(lengths)}")
     links = []
-    for i, (mass, length, axis) in enumerate(zip(masses, lengths, _AXES), start=1):
+    for i, (mass, length, axis) in enumerate(zip(masses, lengths, _AXES, strict=True), start=1):
         com, inertia = rod(mass, length, axis)
         dh = dict(a=0, alpha=sp.pi / 2, d=length) if i == 1 else dict(a=length, alpha=0, d=0)
         links.append(Link(**dh, theta=0, mass=mass, com=com, inertia=inertia, name=f"paper_arm: link {i}"))

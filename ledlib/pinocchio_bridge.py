@@ -63,7 +63,7 @@ def pinocchio_inverse_dynamics(model, q, qd, qdd):
     """
     pin = _pin()
     data = model.createData()
-    return np.array([pin.rnea(model, data, a, b, c).copy() for a, b, c in zip(q, qd, qdd)])
+    return np.array([pin.rnea(model, data, a, b, c).copy() for a, b, c in zip(q, qd, qdd, strict=True)])
 
 
 def pinocchio_inertia_matrix(model, q):

@@ -202,12 +202,13 @@ class Manipulator:
 
     # -- model changes -------------------------------------------------------------------
     def lock(self, joint, at):
-        """A new Manipulator with moving joint ``joint`` (numbered from 1) fixed at ``at``.
+        """A new Manipulator with joint ``joint`` fixed at ``at``.
 
         Parameters
         ----------
         joint : int
-            1 ≤ joint ≤ n, counting moving joints only.
+            The joint's number as a person reads it, one of :attr:`joint_numbers` (1..n for a
+            robot nothing has been locked in; after ``lock(2)`` the joints are 1, 3, 4).
         at : float or sympy expression
             The joint value it is held at: rad (revolute) or m (prismatic).
 
@@ -217,18 +218,20 @@ class Manipulator:
         >>> locked = paper_arm().lock(2, at=0.3)
         >>> locked.n, locked.joint_numbers
         (3, (1, 3, 4))
+        >>> locked.lock(3, at=0.0).joint_numbers
+        (1, 4)
         """
-        if isinstance(joint, bool) or not isinstance(joint, (int, np.integer)) or not 1 <= joint <= self.n:
-            raise LedlibError(f"lock: joint {joint!r} is out of range: this robot has joints 1..{self.n}")
+        if isinstance(joint, bool) or not isinstance(joint, (int, np.integer)) or joint not in self.joint_numbers:
+            raise LedlibError(f"lock: joint {joint!r} is out of range: this robot's joints are "
+                              f"{', '.join(map(str, self.joint_numbers)) or 'none'}")
+        position = self.joint_numbers.index(joint)
         at = _scalar(at, "lock", "at")
-        moving = [i for i, link in enumerate(self.links) if link.moves]
-        index = moving[joint - 1]
+        index = [i for i, link in enumerate(self.links) if link.moves][position]
         link = self.links[index]
         field = "theta" if link.joint == "revolute" else "d"
-        fixed = link.replace(joint="fixed", **{field: getattr(link, field) + at})
         links = list(self.links)
-        links[index] = fixed
-        numbers = [n for k, n in enumerate(self.joint_numbers) if k != joint - 1]
+        links[index] = link.replace(joint="fixed", **{field: getattr(link, field) + at})
+        numbers = self.joint_numbers[:position] + self.joint_numbers[position + 1:]
         return Manipulator(links, gravity=list(self.gravity), joint_numbers=numbers)
 
     def with_payload(self, mass, com=(0.0, 0.0, 0.0)):
@@ -257,15 +260,15 @@ class Manipulator:
         if total_mass == 0:
             return Manipulator(self.links, gravity=list(self.gravity), joint_numbers=self.joint_numbers)
         # pseudo-inertias add; recover mass properties of the sum
-        new_com = [(last.mass * c0 + mass * c1) / total_mass for c0, c1 in zip(last.com, com)]
+        new_com = [(last.mass * c0 + mass * c1) / total_mass for c0, c1 in zip(last.com, com, strict=True)]
         inertia = [[last.inertia[i, j] for j in range(3)] for i in range(3)]
         for body_mass, c in ((last.mass, list(last.com)), (mass, com)):
-            r = [ci - ni for ci, ni in zip(c, new_com)]
+            r = [ci - ni for ci, ni in zip(c, new_com, strict=True)]
             r2 = sum(x * x for x in r)
             for i in range(3):
                 for j in range(3):
                     inertia[i][j] += body_mass * ((r2 if i == j else 0) - r[i] * r[j])
-        links = list(self.links[:-1]) + [last.replace(mass=total_mass, com=new_com, inertia=inertia)]
+        links = [*list(self.links[:-1]), last.replace(mass=total_mass, com=new_com, inertia=inertia)]
         return Manipulator(links, gravity=list(self.gravity), joint_numbers=self.joint_numbers)
 
     # -- kinematics and inertia --------------------------------------------------------
@@ -491,10 +494,12 @@ class Manipulator:
     def _apply(self, function, q, *rates, names=("q", "qd", "qdd")):
         """Check the inputs, run a numeric kernel over blocks of samples, undo the batching."""
         chain = self.chain()
+        if chain.n == 0 and function is not type(chain).frames:
+            raise LedlibError(f"{self!r} has no moving joints: there are no joint-space dynamics to compute")
         inputs = (q, *rates)
-        batches = [chain.batch(x, name) for x, name in zip(inputs, names)]
-        if len({b.shape for b, _ in batches}) > 1:
-            given = ", ".join(f"{name} {np.shape(x)}" for x, name in zip(inputs, names))
+        batches = [chain.batch(x, name) for x, name in zip(inputs, names, strict=False)]
+        if len({(b.shape, single) for b, single in batches}) > 1:  # (n,) and (1, n) differ too
+            given = ", ".join(f"{name} {np.shape(x)}" for x, name in zip(inputs, names, strict=False))
             raise LedlibError(f"mismatched shapes: {given}; all must be (n,) or the same (N, n)")
         arrays = [b for b, _ in batches]
         # cache-sized blocks of samples: each kernel is vectorised over a block
