@@ -1,9 +1,10 @@
 """Benchmark inverse dynamics: µs per sample, side by side with a reference run.
 
-Times the batched Lagrange–Euler and Newton–Euler of ledlib on the paper's arm and, in the
-same process, pinocchio's ``rnea`` called sample by sample (where pinocchio is installed),
-and reports every figure as a ratio to that reference. Wall-clock numbers vary with the
-machine and its load; the ratios are what to compare between runs.
+Times the batched Lagrange–Euler and Newton–Euler of ledlib and the compiled sympy closed
+form on the paper's arm and, in the same process, pinocchio's ``rnea`` called sample by
+sample (where pinocchio is installed), and reports every figure as a ratio to that
+reference. Wall-clock numbers vary with the machine and its load; the ratios are what to
+compare between runs.
 """
 
 import time
@@ -13,6 +14,7 @@ import pandas as pd
 
 from .paper import paper_arm
 from .robot import Link, Manipulator
+from .symbolic import paper_arm_numeric
 
 
 def best_time(function, repeat=3):
@@ -115,9 +117,14 @@ def benchmark(samples=100_000, repeat=3):
     """
     robot = paper_arm()
     q, qd, qdd = _motion(robot.n, samples)
+    closed = paper_arm_numeric()
+    masses = {f"m{i}": link.mass for i, link in enumerate(robot.links, start=1)}
+    lengths = {"l1": robot.links[0].d, **{f"l{i}": robot.links[i - 1].a for i in (2, 3, 4)}}
     runs = {
         "ledlib newton-euler (batched)": lambda: robot.inverse_dynamics(q, qd, qdd, method="newton-euler"),
         "ledlib lagrange-euler (batched)": lambda: robot.inverse_dynamics(q, qd, qdd, method="lagrange-euler"),
+        "ledlib closed form numeric() (sympy)": lambda: closed.inverse_dynamics(
+            q, qd, qdd, g=-robot.gravity[2], **masses, **lengths),
     }
     reference = _pinocchio_loop(robot, q, qd, qdd)
     if reference is not None:

@@ -9,7 +9,8 @@ from ledlib.__main__ import main
 def test_benchmark_rows_agree_with_the_reference():
     table = bench.benchmark(samples=300, repeat=1)
     assert table["method"].iloc[0].startswith("pinocchio")
-    assert {"ledlib newton-euler (batched)", "ledlib lagrange-euler (batched)"} <= set(table["method"])
+    assert {"ledlib newton-euler (batched)", "ledlib lagrange-euler (batched)",
+            "ledlib closed form numeric() (sympy)"} <= set(table["method"])
     assert (table["max_rel_diff"] < 1e-12).all()
     assert table["ratio_to_reference"].iloc[0] == pytest.approx(1.0)
     assert (table["us_per_sample"] > 0).all()
