@@ -162,6 +162,23 @@ EQ21_26 = {
     "26": ("D_23^*", (2, 3), m4 * l4 * (l4 / 3 + l3 * c("4") / 2)),
 }
 
+# -- eqs 6–9: eq 3 written out for the first four joints -----------------------------------------
+def _printed_row(i, d_pairs):
+    """Eqs 6–9's pattern: the listed D terms, h_ikk q̇_k², each pair h_ikm q̇_k q̇_m (k < m) once, C_i."""
+    rates = [(k, m) for k in range(1, 5) for m in range(k, 5)]
+    return (sum(D(a, b) * qdd(b if a == i else a) for a, b in d_pairs)
+            + sum(h(i, k, m) * qd(k) * qd(m) for k, m in rates) + C(i))
+
+
+#: eq → (left-hand side as printed, the row it expands, right-hand side as printed)
+EQ6_9 = {
+    "6": ("T_1", 1, _printed_row(1, [(1, 1), (1, 2), (1, 3), (1, 4)])),
+    "7": ("T_2", 2, _printed_row(2, [(2, 2), (2, 3), (2, 4)])),
+    "8": ("T_3", 3, _printed_row(3, [(1, 3), (2, 3), (3, 3), (3, 4)])),
+    "9": ("T_3", 4, _printed_row(4, [(1, 4), (2, 4), (3, 4), (4, 4)])),
+}
+
+
 # -- eqs 27–32: velocity terms and torques of the locked model -------------------------------------
 #: (name, numbering, printed expression, what it must equal: ("h", i) or ("T", i) in that numbering)
 EQ27_32 = {
@@ -394,6 +411,25 @@ def _velocity_verdicts():
     return out
 
 
+def _expansion_verdicts():
+    """Eqs 6–9 against eq 3 for joint i: Σ_k D_ik q̈_k + Σ_k Σ_m h_ikm q̇_k q̇_m + C_i, in general terms.
+
+    D and h are symmetric (D_ik = D_ki, h_ikm = h_imk), so the derived row is written with sorted
+    indices and each cross pair k < m carries the factor 2 of the double sum.
+    """
+    out = []
+    for eq, (label, i, printed) in EQ6_9.items():
+        derived = sum(D(*sorted((i, k))) * qdd(k) for k in range(1, 5)) + C(i)
+        derived += sum((1 if k == m else 2) * h(i, k, m) * qd(k) * qd(m) for k in range(1, 5) for m in range(k, 5))
+        canon = {D(a, b): D(*sorted((a, b))) for a in range(1, 5) for b in range(1, 5)}
+        details = list(_term_details(derived - printed.xreplace(canon)))
+        if label != f"T_{i}":
+            details.insert(0, f"left-hand side printed {label}, the row is T_{i}")
+        out.append(Verdict(eq, f"T_{i}", not details, sp.expand(derived - printed.xreplace(canon)),
+                           "general terms (any arm); D_ik = D_ki", tuple(details)))
+    return out
+
+
 def _eq2_verdict():
     """Eq 2's kinetic part against ½ q̇ᵀ D q̇, built from the per-link trace terms."""
     full, _ = derived_models()
@@ -439,7 +475,7 @@ def verdicts():
     Returns
     -------
     list of Verdict
-        Eqs 2, 5, 11–14, 15, 16–18, 19–20, 21–26, 27–32 and 33.
+        Eqs 2, 5, 6–9, 11–14, 15, 16–18, 19–20, 21–26, 27–32 and 33.
 
     Examples
     --------
@@ -456,6 +492,7 @@ def verdicts():
     from .inertia import pseudo_inertia, rod
     J = sp.Matrix(pseudo_inertia(_m, list(com), about_com.tolist())).applyfunc(sp.expand)
     out.append(_matrix("5", "J_i", EQ5, J, "I about frame i's origin; I_xy = ∫xy dm (FGL's product of inertia)"))
+    out += _expansion_verdicts()
     out += _gravity_verdicts(EQ11_14, locked=False)
     out += _trace_verdicts("15", EQ15, 4, locked=False)
     out += _gravity_verdicts(EQ16_18_U, locked=True)

@@ -182,7 +182,8 @@ def test_paper_equation_verdicts():
     found = {(v.eq, v.name): v for v in verdicts()}
     different = {key for key, v in found.items() if not v.equal}
     assert different == {
-        ("2", "L"), ("5", "J_i"), ("16", "C_1^*"), ("18", "C_3^*"), ("21", "D_11^*"),
+        ("2", "L"), ("5", "J_i"), ("6", "T_1"), ("7", "T_2"), ("8", "T_3"), ("9", "T_4"),
+        ("16", "C_1^*"), ("18", "C_3^*"), ("21", "D_11^*"),
         ("27", "h_1^*"), ("31", "T_3^*"), ("32", "T_4^*"), ("33", "J_i (rod)"),
     }
     c = sp.Symbol
@@ -195,5 +196,12 @@ def test_paper_equation_verdicts():
     assert d21.coeff(c("c_{2}") * c("c_{3}")) == sp.expand(l2 * l3 * (m3 + 2 * m4 - m2))
     assert d21.coeff(c("c_{2}") ** 2) == sp.expand(-l2**2 * (m1 + 2 * m2 / 3))
     assert "J(4,1)" in found["33", "J_i (rod)"].line
+    # eqs 6-9 list each velocity pair once: the double sum of eq 3 counts it twice
+    from ledlib.paper_equations import D, h, qd, qdd
+    assert found["6", "T_1"].difference == sp.expand(
+        sum(h(1, k, m) * qd(k) * qd(m) for k in range(1, 5) for m in range(k + 1, 5)))
+    assert found["7", "T_2"].difference == sp.expand(
+        D(1, 2) * qdd(1) + sum(h(2, k, m) * qd(k) * qd(m) for k in range(1, 5) for m in range(k + 1, 5)))
+    assert found["9", "T_4"].details[0] == "left-hand side printed T_3, the row is T_4"
     for eq in ("22", "23", "24", "25", "26", "28", "29", "30"):
         assert all(v.equal for key, v in found.items() if key[0] == eq)
