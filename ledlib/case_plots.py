@@ -1,0 +1,349 @@
+"""Figures of the section-5 cases (notebooks 05 and 06): they draw given arrays on given Axes.
+
+Nothing here computes kinematics or dynamics: pass the arrays of a
+:class:`ledlib.cases.CaseTable` (or any arrays of the same shapes) and the Axes from
+``plt.subplots`` or ``matplotlib.figure.Figure``. Joints are labelled from 1; column j−1 of
+an (N, 4) array is joint j. Each function returns what it drew so a caller can restyle it.
+"""
+
+import numpy as np
+
+from .errors import LedlibError
+
+JOINT_COLORS = ("C0", "C1", "C2", "C3")
+PART_STYLES = {"total T": dict(color="k", lw=1.8), "inertial D q̈": dict(color="C0", ls="--"),
+               "velocity h": dict(color="C1", ls=":"), "gravity C": dict(color="C2", ls="-.")}
+
+
+def stadium(a, b, radius, n=24):
+    """Outline of a 2-D capsule (segment a–b swollen by ``radius``): the projection of a capsule.
+
+    Parameters
+    ----------
+    a, b : array_like, (2,)
+        Segment ends, m.
+    radius : float
+        m.
+    n : int
+        Points per half circle.
+
+    Returns
+    -------
+    numpy.ndarray, (2 n + 1, 2)
+        Closed polygon, m.
+
+    Examples
+    --------
+    >>> outline = stadium([0, 0], [1, 0], 0.5)
+    >>> outline.shape, round(float(outline[:, 1].max()), 3)
+    ((49, 2), 0.5)
+    """
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    d = b - a
+    angle = np.arctan2(d[1], d[0]) if np.linalg.norm(d) > 0 else 0.0
+    up = np.linspace(angle + np.pi / 2, angle + 3 * np.pi / 2, n)
+    down = up + np.pi
+    ring = np.vstack([a + radius * np.column_stack([np.cos(up), np.sin(up)]),
+                      b + radius * np.column_stack([np.cos(down), np.sin(down)])])
+    return np.vstack([ring, ring[:1]])
+
+
+def draw_workcell(ax_top, ax_side, points, obstacle, paths=None, arms=None, point_names=None):
+    """Top (x–y) and side (x–z) views of the workcell: points, obstacle, tool paths, arm poses.
+
+    Parameters
+    ----------
+    ax_top, ax_side : matplotlib.axes.Axes
+        Either may be None to skip that view.
+    points : dict of str to array_like (3,)
+        Named points, m.
+    obstacle : ledlib.workcell.Obstacle
+        Drawn as the projection of its capsule.
+    paths : dict of str to array_like (N, 3), optional
+        Label → tool path, m.
+    arms : dict of str to tuple (array_like (L + 1, 3), float or array_like (L,))
+        Label → (frame origins of one pose, m; link radii, m): each link is drawn as the
+        projection of its capsule, or as a thin line where the radius is 0.
+    point_names : sequence of str, optional
+        Which points to label (all by default).
+
+    Returns
+    -------
+    list of matplotlib.lines.Line2D
+        The path lines of the top view (or side view if there is no top view).
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> from ledlib.workcell import load_workcell
+    >>> cell = load_workcell()
+    >>> fig = Figure(); top, side = fig.subplots(1, 2)
+    >>> lines = draw_workcell(top, side, cell.points, cell.obstacle, paths={"7-9": cell.xyz(["7", "9"])})
+    >>> len(lines), top.get_xlabel()
+    (1, 'x (m)')
+    """
+    paths = paths or {}
+    arms = arms or {}
+    names = list(points) if point_names is None else list(point_names)
+    drawn = []
+    for ax, (i, j), view in ((ax_top, (0, 1), "top view (looking down)"), (ax_side, (0, 2), "side view (x–z)")):
+        if ax is None:
+            continue
+        outline = stadium(np.take(obstacle.start, [i, j]), np.take(obstacle.end, [i, j]), obstacle.radius)
+        ax.fill(outline[:, 0], outline[:, 1], color="0.55", alpha=0.6, label=obstacle.name)
+        lines = []
+        for k, (label, xyz) in enumerate(paths.items()):
+            xyz = np.asarray(xyz, dtype=float)
+            lines += ax.plot(xyz[:, i], xyz[:, j], color=f"C{k}", lw=1.6, label=label)
+        for k, (label, (origins, radii)) in enumerate(arms.items()):
+            origins = np.asarray(origins, dtype=float)
+            color = f"C{k + len(paths)}"
+            radii = np.broadcast_to(np.asarray(radii, dtype=float), (len(origins) - 1,))
+            for a, b, radius in zip(origins[:-1], origins[1:], radii, strict=True):
+                if radius > 0:
+                    outline = stadium(a[[i, j]], b[[i, j]], radius)
+                    ax.fill(outline[:, 0], outline[:, 1], color=color, alpha=0.18, lw=0)
+            ax.plot(origins[:, i], origins[:, j], "o-", color=color, lw=2.0, ms=4, alpha=0.9, label=label)
+        for name in names:
+            p = np.asarray(points[name], dtype=float)
+            ax.plot(p[i], p[j], "k.", ms=6)
+            ax.annotate(name, (p[i], p[j]), textcoords="offset points", xytext=(4, 4), fontsize=9)
+        ax.plot(0, 0, "k+", ms=10)
+        ax.set_aspect("equal")
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m)" if j == 1 else "z (m)")
+        ax.set_title(view)
+        ax.grid(alpha=0.3)
+        drawn = drawn or lines
+    return drawn
+
+
+def _check_series(t, values, name):
+    t = np.asarray(t, dtype=float)
+    values = np.asarray(values, dtype=float)
+    if values.ndim == 1:
+        values = values[:, None]
+    if values.shape[0] != t.shape[0]:
+        raise LedlibError(f"{name}: {values.shape[0]} rows for {t.shape[0]} sample times")
+    return t, values
+
+
+def shade_spans(ax, spans, label="joint 2 locked", color="0.85"):
+    """Grey bands over time spans (e.g. while joint 2 is locked).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    spans : sequence of (float, float)
+        Start and end, s.
+    label : str
+        Legend label of the first band.
+
+    Returns
+    -------
+    list of matplotlib.patches.Polygon
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> len(shade_spans(Figure().subplots(), [(1.0, 2.0)]))
+    1
+    """
+    return [ax.axvspan(a, b, color=color, alpha=0.6, lw=0, label=label if k == 0 else None)
+            for k, (a, b) in enumerate(spans)]
+
+
+def mark_points(ax, times, names):
+    """Vertical dotted lines at the via points, labelled with the point names on top.
+
+    >>> from matplotlib.figure import Figure
+    >>> len(mark_points(Figure().subplots(), [0.0, 1.0], ["7", "9"]))
+    2
+    """
+    lines = []
+    for time, name in zip(times, names, strict=True):
+        lines.append(ax.axvline(time, color="0.6", lw=0.6, ls=":"))
+        ax.annotate(name, (time, 1.0), xycoords=("data", "axes fraction"), ha="center", va="bottom", fontsize=8)
+    return lines
+
+
+def plot_clearance(ax, t, clearances, spans=(), via=None):
+    """Clearance to the obstacle over time, one line per route; zero is contact.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    t : dict of str to array_like (N,), or array_like (N,)
+        Sample times, s, per label (or one array shared by all).
+    clearances : dict of str to array_like (N,)
+        Label → clearance, m (plotted in mm).
+    spans : sequence of (float, float)
+        Shaded time spans (joint 2 locked), s.
+    via : tuple of (times, names), optional
+        Via-point markers.
+
+    Returns
+    -------
+    list of matplotlib.lines.Line2D
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> lines = plot_clearance(Figure().subplots(), [0, 1, 2], {"direct": [0.1, -0.02, 0.1]})
+    >>> lines[0].get_ydata().tolist()
+    [100.0, -20.0, 100.0]
+    """
+    lines = []
+    shade_spans(ax, spans)
+    for k, (label, c) in enumerate(clearances.items()):
+        times = t[label] if isinstance(t, dict) else t
+        times, c = _check_series(times, c, "plot_clearance")
+        lines += ax.plot(times, 1000 * c[:, 0], color=f"C{k}", label=label)
+    ax.axhline(0, color="r", lw=1, label="contact")
+    if via is not None:
+        mark_points(ax, *via)
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("clearance (mm)")
+    ax.legend(loc="best", fontsize=8)
+    ax.grid(alpha=0.3)
+    return lines
+
+
+def plot_joint_series(axes, t, series, ylabel, spans=(), via=None, joints=(1, 2, 3, 4), titles=None):
+    """One panel per joint; each panel may hold several labelled series (e.g. T and its parts).
+
+    Parameters
+    ----------
+    axes : sequence of matplotlib.axes.Axes
+        One per joint in ``joints``.
+    t : array_like, (N,)
+        s.
+    series : dict of str to array_like (N, 4)
+        Label → values per joint (column j−1 is joint j), in the unit of ``ylabel``. A label
+        in :data:`PART_STYLES` gets its style.
+    ylabel : str
+        With the unit, e.g. ``"torque (N·m)"``.
+    spans : sequence of (float, float)
+        Shaded time spans, s.
+    via : tuple of (times, names), optional
+        Via-point markers.
+    joints : sequence of int
+        Which joints (numbered from 1) to draw.
+    titles : sequence of str, optional
+        Panel titles; ``"joint j"`` by default.
+
+    Returns
+    -------
+    dict of (str, int) to matplotlib.lines.Line2D
+        (label, joint) → line.
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> axes = Figure().subplots(1, 4)
+    >>> lines = plot_joint_series(axes, [0, 1], {"total T": np.ones((2, 4))}, "torque (N·m)")
+    >>> sorted(lines)[:2]
+    [('total T', 1), ('total T', 2)]
+    """
+    if len(axes) != len(joints):
+        raise LedlibError(f"plot_joint_series: {len(axes)} axes for {len(joints)} joints")
+    lines = {}
+    for ax, joint, k in zip(axes, joints, range(len(joints)), strict=True):
+        shade_spans(ax, spans)
+        for n, (label, values) in enumerate(series.items()):
+            times, values = _check_series(t, values, "plot_joint_series")
+            style = PART_STYLES.get(label, dict(color=f"C{n}"))
+            lines[(label, joint)] = ax.plot(times, values[:, joint - 1], label=label, **style)[0]
+        if via is not None:
+            mark_points(ax, *via)
+        ax.set_title(titles[k] if titles else f"joint {joint}", fontsize=10, pad=12)
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel(ylabel)
+        ax.grid(alpha=0.3)
+    axes[0].legend(loc="best", fontsize=8)
+    return lines
+
+
+def plot_pairs(axes, t, values, pairs, ylabel, spans=(), via=None, symbol="D"):
+    """One panel per (i, j) pair of an (N, n, n) array: D_ij, or D_ij q̈_j, over time.
+
+    Parameters
+    ----------
+    axes : sequence of matplotlib.axes.Axes
+        One per pair.
+    t : array_like, (N,)
+        s.
+    values : array_like, (N, n, n)
+        E.g. ``D`` (kg·m²) or ``D * qdd[:, None, :]`` (N·m).
+    pairs : sequence of (int, int)
+        Row and column, numbered from 1.
+    ylabel : str
+    symbol : str
+        Title prefix, e.g. ``"D"`` or ``"D q̈"``.
+
+    Returns
+    -------
+    list of matplotlib.lines.Line2D
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> axes = Figure().subplots(1, 2)
+    >>> lines = plot_pairs(axes, [0, 1], np.ones((2, 4, 4)), [(1, 1), (2, 4)], "kg·m²")
+    >>> axes[1].get_title()
+    'D24'
+    """
+    values = np.asarray(values, dtype=float)
+    if len(axes) != len(pairs):
+        raise LedlibError(f"plot_pairs: {len(axes)} axes for {len(pairs)} pairs")
+    lines = []
+    for ax, (i, j) in zip(axes, pairs, strict=True):
+        shade_spans(ax, spans)
+        lines += ax.plot(t, values[:, i - 1, j - 1], color="C4")
+        if via is not None:
+            mark_points(ax, *via)
+        ax.set_title(f"{symbol}{i}{j}" if symbol == "D" else f"{symbol} ({i},{j})", fontsize=10, pad=12)
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel(ylabel)
+        ax.grid(alpha=0.3)
+    return lines
+
+
+def plot_comparison(axes, names, metrics):
+    """Grouped bars per joint: one bar per case, one panel per metric.
+
+    Parameters
+    ----------
+    axes : sequence of matplotlib.axes.Axes
+        One per metric.
+    names : sequence of str
+        Case labels.
+    metrics : dict of str to array_like (len(names), 4)
+        Metric title (with unit) → values per case and joint.
+
+    Returns
+    -------
+    list of matplotlib.container.BarContainer
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> axes = Figure().subplots(1, 1, squeeze=False)[0]
+    >>> bars = plot_comparison(axes, ["I", "II"], {"peak |T| (N·m)": np.ones((2, 4))})
+    >>> len(bars)
+    2
+    """
+    if len(axes) != len(metrics):
+        raise LedlibError(f"plot_comparison: {len(axes)} axes for {len(metrics)} metrics")
+    bars = []
+    joints = np.arange(1, 5)
+    width = 0.8 / len(names)
+    for ax, (title, values) in zip(axes, metrics.items(), strict=True):
+        values = np.asarray(values, dtype=float)
+        for k, name in enumerate(names):
+            bars.append(ax.bar(joints + (k - (len(names) - 1) / 2) * width, values[k], width, label=name))
+        ax.set_xticks(joints, [f"joint {j}" for j in joints])
+        ax.set_title(title, fontsize=10)
+        ax.grid(alpha=0.3, axis="y")
+    axes[0].legend(fontsize=8)
+    return bars

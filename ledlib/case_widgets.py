@@ -1,0 +1,137 @@
+"""The interactive panel of notebooks 05 and 06: link masses and lengths, payload, move time → torques.
+
+Three parts (STYLE.md point 7):
+
+* **compute** — :func:`case_response`, a pure function of plain numbers: it builds the case
+  (:func:`ledlib.cases.paper_case`) and returns its arrays and statistics, or the error text
+  when the changed arm cannot reach the route (unit-tested);
+* **plot** — :func:`render_response` draws them with :mod:`ledlib.case_plots`;
+* **panel** — :func:`case_torque_panel` wires explicit sliders (``continuous_update=False``)
+  to the two through :class:`ledlib.widgets.Panel`, which runs the callback once with the
+  defaults, so a headless run (nbval, the tests) exercises it.
+"""
+
+from matplotlib.figure import Figure
+
+from . import case_plots
+from .cases import CASE_TITLES, min_clearance, paper_case, torque_stats
+from .data import read_toml
+from .errors import LedlibError
+from .paper import PAPER_ARM_FILE
+from .widgets import Panel, slider
+
+
+def case_response(case, m1, m2, m3, m4, l1, l2, l3, l4, payload_kg=0.0, move_time_s=None):
+    """Torques of a case for the paper arm with the given link masses, lengths and payload.
+
+    Parameters
+    ----------
+    case : {"1", "2", "direct"}
+    m1, m2, m3, m4 : float
+        Link masses, kg.
+    l1, l2, l3, l4 : float
+        Link lengths, m.
+    payload_kg : float
+        Point mass at the tool, kg.
+    move_time_s : float, optional
+        Duration of the case-specific part (7 … 9), s; the workcell's time law if None.
+
+    Returns
+    -------
+    dict
+        ``"error"``: None, or the message when the route cannot be built (e.g. a point out of
+        reach after a length change). Otherwise also ``"t"`` (N,) s, ``"T"``, ``"inertial"``,
+        ``"h"``, ``"C"`` (N, 4) N·m, ``"spans"`` (locked spans, s), ``"via"`` (times, names),
+        ``"stats"`` (:func:`ledlib.cases.torque_stats` of the whole route), ``"clearance"``
+        (:func:`ledlib.cases.min_clearance`), ``"title"``.
+
+    Examples
+    --------
+    >>> r = case_response("2", 8, 5, 3, 1.5, 0.4, 0.4, 0.35, 0.15, payload_kg=1.0)
+    >>> r["error"] is None, r["T"].shape[1], len(r["spans"])
+    (True, 4, 1)
+    >>> error = case_response("1", 8, 5, 3, 1.5, 0.4, 0.2, 0.2, 0.15)["error"]  # a shorter arm
+    >>> "point '1'" in error, "too far" in error
+    (True, True)
+    """
+    try:
+        table = paper_case(case, masses=(m1, m2, m3, m4), lengths=(l1, l2, l3, l4), payload=payload_kg,
+                           move_time_s=move_time_s)
+    except LedlibError as err:
+        return {"error": str(err), "title": CASE_TITLES[str(case)]}
+    spans = [(float(table.t[table.locked][0]), float(table.t[table.locked][-1]))] if table.locked.any() else []
+    return {"error": None, "title": CASE_TITLES[table.case], "t": table.t, "T": table.T,
+            "inertial": table.inertial, "h": table.h, "C": table.C, "spans": spans,
+            "via": (table.starts, table.route), "stats": torque_stats(table),
+            "clearance": min_clearance(table)}
+
+
+def render_response(response):
+    """Summary text and one figure (T and its parts per joint) of a :func:`case_response`.
+
+    Returns
+    -------
+    text : str
+    figures : list of matplotlib.figure.Figure
+        Empty when the response is an error.
+
+    Examples
+    --------
+    >>> text, figures = render_response({"error": "point 7 is out of reach", "title": "case I"})
+    >>> text, figures
+    ('case I: cannot build the route: point 7 is out of reach', [])
+    """
+    if response["error"]:
+        return f"{response['title']}: cannot build the route: {response['error']}", []
+    stats, where = response["stats"], response["clearance"]
+    text = (f"{response['title']}: duration {stats['duration_s']:.2f} s; peak |T| "
+            + ", ".join(f"T{j + 1} {p:.1f}" for j, p in enumerate(stats["peak_Nm"]))
+            + f" N·m; minimum clearance {where['clearance_m'] * 1000:.0f} mm (link {where['link']})")
+    fig = Figure(figsize=(13, 3.2), layout="constrained")
+    axes = fig.subplots(1, 4)
+    case_plots.plot_joint_series(
+        axes, response["t"], {"total T": response["T"], "inertial D q̈": response["inertial"],
+                              "velocity h": response["h"], "gravity C": response["C"]},
+        "torque (N·m)", spans=response["spans"], via=response["via"])
+    return text, [fig]
+
+
+def _paper_defaults():
+    doc, _ = read_toml(PAPER_ARM_FILE)
+    return [link["mass_kg"] for link in doc["links"]], [link["length_m"] for link in doc["links"]]
+
+
+def case_torque_panel(case, move_time_s=None):
+    """Sliders for link masses and lengths, payload and move time; the torque plots follow.
+
+    Parameters
+    ----------
+    case : {"1", "2", "direct"}
+    move_time_s : float, optional
+        Initial move time (the case-specific part), s; the workcell's time law by default.
+
+    Returns
+    -------
+    ledlib.widgets.Panel
+        Display it by ending a cell with it; ``.result`` is the last :func:`case_response`.
+
+    Examples
+    --------
+    >>> panel = case_torque_panel("1")
+    >>> panel.result["error"] is None, sorted(panel.controls)[:3]
+    (True, ['l1', 'l2', 'l3'])
+    >>> panel.controls["payload_kg"].value = 2.0
+    >>> bool(panel.result["stats"]["peak_Nm"][1] > 38)
+    True
+    """
+    masses, lengths = _paper_defaults()
+    if move_time_s is None:
+        table = paper_case(case)
+        move_time_s = round(table.case_span[1] - table.case_span[0], 2)
+    controls = {f"m{i}": slider(f"m{i}", m, 0.5, 3 * max(m, 1.0), 0.1, "kg") for i, m in enumerate(masses, 1)}
+    controls |= {f"l{i}": slider(f"l{i}", length, 0.05, 0.8, 0.01, "m") for i, length in enumerate(lengths, 1)}
+    controls["payload_kg"] = slider("payload", 0.0, 0.0, 5.0, 0.1, "kg")
+    controls["move_time_s"] = slider("move time 7..9", float(move_time_s), 1.0, 10.0, 0.05, "s")
+    return Panel(controls, compute=lambda **values: case_response(case, **values), render=render_response,
+                 columns=3, title=f"{CASE_TITLES[str(case)]}: change the arm and watch the torques")
+

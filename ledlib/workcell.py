@@ -1,0 +1,396 @@
+"""The workcell of the paper's section 5: points, obstacle, route, time law; and clearance.
+
+``data/workcell.toml`` (see its comments) holds the numbered points 1–9 and P of the paper's
+Figs. 3–4 in the base frame, the working height and tool pitch the path keeps, the obstacle,
+the link radii for collision, the time law and the route. :func:`load_workcell` validates it
+and every error names the file, the entry and the field.
+
+Collision geometry is made of **capsules** (a segment with a radius): link i is the segment
+from the origin of frame i−1 to the origin of frame i (exact for the paper arm, whose DH rows
+have either ``a_i`` or ``d_i`` zero), swollen by its radius; the obstacle is a capsule too (a
+sphere when both ends coincide). The clearance of a link is the distance between the two
+segments minus both radii: negative means they overlap.
+"""
+
+import itertools
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .data import read_toml
+from .errors import LedlibError
+
+CASES = ("1", "2", "direct")
+
+
+def segment_distance(p0, p1, q0, q1):
+    """Shortest distance between segments p0–p1 and q0–q1, batched by broadcasting.
+
+    Parameters
+    ----------
+    p0, p1, q0, q1 : array_like, (..., 3)
+        Segment end points, m; leading shapes broadcast together. A segment whose ends
+        coincide is a point.
+
+    Returns
+    -------
+    distance : numpy.ndarray, (...)
+        m.
+    s, t : numpy.ndarray, (...)
+        Where the closest points are: ``p0 + s (p1 − p0)`` and ``q0 + t (q1 − q0)``, 0..1.
+
+    Examples
+    --------
+    >>> d, s, t = segment_distance([0, 0, 0], [1, 0, 0], [0.5, -1, 1], [0.5, 1, 1])
+    >>> float(d), float(s), float(t)
+    (1.0, 0.5, 0.5)
+    >>> float(segment_distance([0, 0, 0], [1, 0, 0], [2, 0, 0], [3, 0, 0])[0])  # collinear, apart
+    1.0
+    """
+    p0, p1, q0, q1 = (np.asarray(x, dtype=float) for x in (p0, p1, q0, q1))
+    d1, d2, r = p1 - p0, q1 - q0, p0 - q0
+    a = np.einsum("...i,...i", d1, d1)
+    e = np.einsum("...i,...i", d2, d2)
+    f = np.einsum("...i,...i", d2, r)
+    c = np.einsum("...i,...i", d1, r)
+    b = np.einsum("...i,...i", d1, d2)
+    a, b, c, e, f = np.broadcast_arrays(a, b, c, e, f)
+    tiny = 1e-15
+    point_p, point_q = a <= tiny, e <= tiny
+    safe_a, safe_e = np.where(point_p, 1.0, a), np.where(point_q, 1.0, e)
+    denom = a * e - b * b
+    parallel = denom <= 1e-12 * np.maximum(a * e, tiny)
+    s = np.where(parallel, 0.0, np.clip((b * f - c * e) / np.where(parallel, 1.0, denom), 0.0, 1.0))
+    t = (b * s + f) / safe_e
+    s = np.where(t < 0, np.clip(-c / safe_a, 0.0, 1.0), np.where(t > 1, np.clip((b - c) / safe_a, 0.0, 1.0), s))
+    t = np.clip(t, 0.0, 1.0)
+    # degenerate segments (points)
+    s = np.where(point_p, 0.0, np.where(point_q, np.clip(-c / safe_a, 0.0, 1.0), s))
+    t = np.where(point_q, 0.0, np.where(point_p, np.clip(f / safe_e, 0.0, 1.0), t))
+    gap = p0 + s[..., None] * d1 - (q0 + t[..., None] * d2)
+    return np.sqrt(np.einsum("...i,...i", gap, gap)), s, t
+
+
+def link_segments(frames):
+    """Link i as the segment from frame i−1's origin to frame i's origin.
+
+    Parameters
+    ----------
+    frames : array_like, (L + 1, 4, 4) or (N, L + 1, 4, 4)
+        ``robot.fkine(q)``.
+
+    Returns
+    -------
+    starts, ends : numpy.ndarray, (L, 3) or (N, L, 3)
+        m, base frame; index i−1 is link i.
+
+    Examples
+    --------
+    >>> from ledlib import paper_arm
+    >>> starts, ends = link_segments(paper_arm().fkine([0, 0, 0, 0]))
+    >>> ends.round(3).tolist()
+    [[0.0, 0.0, 0.4], [0.4, 0.0, 0.4], [0.75, 0.0, 0.4], [0.9, 0.0, 0.4]]
+    """
+    origins = np.asarray(frames, dtype=float)[..., :3, 3]
+    return origins[..., :-1, :], origins[..., 1:, :]
+
+
+@dataclass(frozen=True)
+class Obstacle:
+    """A capsule: the segment ``start``–``end`` (m, base frame) swollen by ``radius`` (m).
+
+    Examples
+    --------
+    >>> Obstacle("post", (0, 0, 0), (0, 0, 1), 0.1).length
+    1.0
+    """
+
+    name: str
+    start: tuple
+    end: tuple
+    radius: float
+
+    @property
+    def length(self):
+        """Length of the axis segment, m.
+
+        >>> Obstacle("ball", (0, 0, 1), (0, 0, 1), 0.1).length
+        0.0
+        """
+        return float(np.linalg.norm(np.subtract(self.end, self.start)))
+
+
+def clearance(frames, link_radii, obstacle):
+    """Clearance of every link to the obstacle: segment distance minus both radii.
+
+    Parameters
+    ----------
+    frames : array_like, (L + 1, 4, 4) or (N, L + 1, 4, 4)
+        ``robot.fkine(q)``.
+    link_radii : array_like, (L,)
+        Capsule radius of each link, m.
+    obstacle : Obstacle
+
+    Returns
+    -------
+    numpy.ndarray, (L,) or (N, L)
+        m; negative where a link overlaps the obstacle. Column i−1 is link i.
+
+    Examples
+    --------
+    >>> from ledlib import paper_arm
+    >>> post = Obstacle("post", (0.2, 0.0, 0.55), (0.2, 0.0, 0.9), 0.05)  # 0.15 m above link 2
+    >>> clearance(paper_arm().fkine([0, 0, 0, 0]), [0.05, 0.05, 0.04, 0.03], post).round(3).tolist()
+    [0.15, 0.05, 0.16, 0.49]
+    """
+    starts, ends = link_segments(frames)
+    radii = np.asarray(link_radii, dtype=float)
+    if radii.shape != starts.shape[-2:-1]:
+        raise LedlibError(f"clearance: {radii.size} link radii given for {starts.shape[-2]} links")
+    distance, _, _ = segment_distance(starts, ends, np.asarray(obstacle.start, float), np.asarray(obstacle.end, float))
+    return distance - radii - obstacle.radius
+
+
+@dataclass(frozen=True)
+class TimeLaw:
+    """Quintic segments sized by the tool's peak speed and acceleration (see :mod:`ledlib.trajectory`).
+
+    Attributes: ``max_speed_m_s`` (m/s), ``max_acceleration_m_s2`` (m/s²), ``min_segment_s`` (s),
+    ``rate_hz`` (Hz, the sample rate).
+
+    >>> load_workcell().time_law.rate_hz
+    100.0
+    """
+
+    max_speed_m_s: float
+    max_acceleration_m_s2: float
+    min_segment_s: float
+    rate_hz: float
+
+
+@dataclass(frozen=True)
+class Workcell:
+    """The parsed ``data/workcell.toml``: see that file for the meaning of every field.
+
+    Attributes
+    ----------
+    points : dict of str to numpy.ndarray (3,)
+        Named points ("1".."9", "P"), m, base frame; z is the working height.
+    working_height_m : float
+    tool_pitch_rad : float
+        φ = q2 + q3 + q4 the all-joint path keeps (−π/2: pointing down).
+    obstacle : Obstacle
+    link_radii_m : numpy.ndarray, (4,)
+    time_law : TimeLaw
+    route : dict
+        ``"before"``, ``"after"`` (common parts, ``"after"`` may be empty) and ``"1"``, ``"2"``,
+        ``"direct"`` (the case-specific parts, each from the last point of ``before`` to the
+        first of ``after``), lists of point names.
+    source : str
+        The file it came from (for messages).
+
+    Examples
+    --------
+    >>> cell = load_workcell()
+    >>> cell.points["P"].tolist(), cell.obstacle.radius, cell.link_radii_m.tolist()
+    ([0.71, 0.0, 0.1], 0.04, [0.06, 0.05, 0.04, 0.03])
+    """
+
+    points: dict
+    working_height_m: float
+    tool_pitch_rad: float
+    obstacle: Obstacle
+    link_radii_m: np.ndarray
+    time_law: TimeLaw
+    route: dict
+    source: str = "workcell"
+    notes: dict = field(default_factory=dict)
+
+    def route_points(self, case):
+        """The point names of the whole route of a case, in order.
+
+        >>> load_workcell("data/workcell.toml").route_points("1")[-4:]
+        ['6', '7', 'P', '9']
+        """
+        if case not in CASES:
+            raise LedlibError(f"{self.source}: unknown case {case!r} (choose from {', '.join(CASES)})")
+        return list(self.route["before"]) + list(self.route[case][1:]) + list(self.route["after"][1:])
+
+    def xyz(self, names):
+        """Coordinates of named points, (len(names), 3), m.
+
+        >>> load_workcell().xyz(["7", "9"]).tolist()
+        [[0.505, -0.455, 0.1], [0.505, 0.455, 0.1]]
+        """
+        return np.array([self.points[name] for name in names])
+
+
+def _number(table, key, where, positive=False, minimum=None):
+    if key not in table:
+        raise LedlibError(f"{where}: missing field '{key}'")
+    value = table[key]
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise LedlibError(f"{where}: field '{key}': {value!r} is not a finite number")
+    if positive and value <= 0:
+        raise LedlibError(f"{where}: field '{key}': {value} must be > 0")
+    if minimum is not None and value < minimum:
+        raise LedlibError(f"{where}: field '{key}': {value} must be >= {minimum}")
+    return float(value)
+
+
+def _table(doc, key, where):
+    value = doc.get(key)
+    if not isinstance(value, dict):
+        raise LedlibError(f"{where}: missing table [{key}]")
+    return value
+
+
+def _unknown(table, allowed, where):
+    extra = sorted(set(table) - set(allowed))
+    if extra:
+        raise LedlibError(f"{where}: unknown field{'s' if len(extra) > 1 else ''} {', '.join(map(repr, extra))} "
+                          f"(allowed: {', '.join(allowed)})")
+
+
+def _xyz(value, where, key):
+    if (not isinstance(value, list) or len(value) != 3
+            or any(isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) for v in value)):
+        raise LedlibError(f"{where}: field '{key}': expected [x, y, z] in metres, got {value!r}")
+    return np.array(value, dtype=float)
+
+
+def _point(value, where, key):
+    return tuple(float(v) for v in _xyz(value, where, key))
+
+
+def workcell_from_dict(doc, source="workcell"):
+    """Build and validate a :class:`Workcell` from a parsed workcell document.
+
+    Parameters
+    ----------
+    doc : dict
+        As read from TOML (see ``data/workcell.toml``).
+    source : str
+        File name used in error messages.
+
+    Returns
+    -------
+    Workcell
+
+    Examples
+    --------
+    >>> workcell_from_dict({"points": {}}, source="cell.toml")
+    Traceback (most recent call last):
+    ...
+    ledlib.errors.LedlibError: cell.toml: [points]: missing points '1', '2', '3', '4', '5', '6', '7', '8', '9', 'P'
+    """
+    top = ("name", "description", "working_height_m", "tool_pitch_deg", "points", "obstacle", "link_radii",
+           "time_law", "route")
+    _unknown(doc, top, source)
+    points_table = doc.get("points")
+    if not isinstance(points_table, dict):
+        raise LedlibError(f"{source}: missing table [points]")
+    required = [str(i) for i in range(1, 10)] + ["P"]
+    missing = [name for name in required if name not in points_table]
+    if missing:
+        raise LedlibError(f"{source}: [points]: missing points {', '.join(map(repr, missing))}")
+    height = _number(doc, "working_height_m", source)
+    pitch = math.radians(_number(doc, "tool_pitch_deg", source))
+    points = {}
+    for name, value in points_table.items():
+        where = f"{source}: [points] entry '{name}'"
+        if not isinstance(value, dict):
+            raise LedlibError(f"{where}: expected a table like {{ xy_m = [x, y] }}, got {value!r}")
+        _unknown(value, ("xy_m", "note"), where)
+        xy = value.get("xy_m")
+        if (not isinstance(xy, list) or len(xy) != 2
+                or any(isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) for v in xy)):
+            raise LedlibError(f"{where}: field 'xy_m': expected [x, y] in metres, got {xy!r}")
+        points[name] = np.array([xy[0], xy[1], height], dtype=float)
+
+    where = f"{source}: [obstacle]"
+    table = _table(doc, "obstacle", source)
+    _unknown(table, ("name", "shape", "start_m", "end_m", "radius_m", "note"), where)
+    if table.get("shape") != "capsule":
+        raise LedlibError(f"{where}: field 'shape': {table.get('shape')!r} is not 'capsule' "
+                          f"(a sphere is a capsule whose start_m and end_m coincide)")
+    obstacle = Obstacle(str(table.get("name", "obstacle")), _point(table.get("start_m"), where, "start_m"),
+                        _point(table.get("end_m"), where, "end_m"),
+                        _number(table, "radius_m", where, positive=True))
+
+    where = f"{source}: [link_radii]"
+    table = _table(doc, "link_radii", source)
+    _unknown(table, ("radius_m", "note"), where)
+    radii = table.get("radius_m")
+    if not isinstance(radii, list) or len(radii) != 4:
+        raise LedlibError(f"{where}: field 'radius_m': expected 4 radii (links 1-4) in metres, got {radii!r}")
+    radii = np.array([_number({"radius_m": r}, "radius_m", where, positive=True) for r in radii])
+
+    where = f"{source}: [time_law]"
+    table = _table(doc, "time_law", source)
+    _unknown(table, ("kind", "max_speed_m_s", "max_acceleration_m_s2", "min_segment_s", "rate_hz", "note"), where)
+    if table.get("kind") != "quintic":
+        raise LedlibError(f"{where}: field 'kind': {table.get('kind')!r} is not 'quintic'")
+    time_law = TimeLaw(_number(table, "max_speed_m_s", where, positive=True),
+                       _number(table, "max_acceleration_m_s2", where, positive=True),
+                       _number(table, "min_segment_s", where, minimum=0.0),
+                       _number(table, "rate_hz", where, positive=True))
+
+    where = f"{source}: [route]"
+    table = _table(doc, "route", source)
+    keys = ("before", "after", "case_1", "case_2", "direct")
+    _unknown(table, (*keys, "note"), where)
+    route = {}
+    for key in keys:
+        value = table.get(key)
+        if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+            raise LedlibError(f"{where}: field '{key}': expected a list of point names, got {value!r}")
+        unknown = [v for v in value if v not in points]
+        if unknown:
+            raise LedlibError(f"{where}: field '{key}': unknown point{'s' if len(unknown) > 1 else ''} "
+                              f"{', '.join(map(repr, unknown))} (not in [points])")
+        for a, b in itertools.pairwise(value):
+            if a == b:
+                raise LedlibError(f"{where}: field '{key}': point {a!r} follows itself")
+        route[key] = value
+    if not route["before"]:
+        raise LedlibError(f"{where}: field 'before': needs at least the start point")
+    for key in ("case_1", "case_2", "direct"):
+        if len(route[key]) < 2 or route[key][0] != route["before"][-1]:
+            raise LedlibError(f"{where}: field '{key}': must start at the last point of 'before' "
+                              f"({route['before'][-1]!r}) and have at least two points, got {route[key]!r}")
+        if route["after"] and route[key][-1] != route["after"][0]:
+            raise LedlibError(f"{where}: field '{key}': must end at the first point of 'after' "
+                              f"({route['after'][0]!r}), got {route[key]!r}")
+    if route["case_2"][-1] != route["case_1"][-1] or route["direct"][-1] != route["case_1"][-1]:
+        raise LedlibError(f"{where}: fields 'case_1', 'case_2', 'direct' must end at the same point")
+    if len(route["case_2"]) != 2:
+        raise LedlibError(f"{where}: field 'case_2': the locked move is one straight segment [lock, release], "
+                          f"got {route['case_2']!r}")
+    route = {"before": route["before"], "after": route["after"],
+             "1": route["case_1"], "2": route["case_2"], "direct": route["direct"]}
+    return Workcell(points=points, working_height_m=height, tool_pitch_rad=pitch, obstacle=obstacle,
+                    link_radii_m=radii, time_law=time_law, route=route, source=source)
+
+
+def load_workcell(path="data/workcell.toml"):
+    """Load and validate a workcell TOML file.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        Relative paths absent from the working directory are looked up from the project root.
+
+    Returns
+    -------
+    Workcell
+
+    Examples
+    --------
+    >>> cell = load_workcell("data/workcell.toml")
+    >>> sorted(cell.points)[:3], cell.route["2"]
+    (['1', '2', '3'], ['7', '9'])
+    """
+    doc, path = read_toml(path)
+    return workcell_from_dict(doc, source=str(path))

@@ -1,0 +1,224 @@
+"""The section-5 cases end to end: CLI, CSV, dynamics identity, locking, clearance claims."""
+
+import numpy as np
+import pytest
+
+from ledlib import LedlibError, paper_arm
+from ledlib.__main__ import main
+from ledlib.cases import CSV_COLUMNS, build_case, min_clearance, torque_stats, write_csv
+from ledlib.data import resolve
+
+CASE_IDS = ("1", "2", "direct")
+
+
+@pytest.fixture(scope="module")
+def csvs(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("cases")
+    tables = {}
+    for case in CASE_IDS:
+        path = folder / f"case_{case}.csv"
+        assert main(["case", case, "--csv", str(path)]) == 0
+        header = path.read_text().splitlines()[0].split(",")
+        data = np.loadtxt(path, delimiter=",", skiprows=1)
+        tables[case] = (header, {name: data[:, i] for i, name in enumerate(header)})
+    return tables
+
+
+@pytest.fixture(scope="module")
+def tables():
+    return {case: build_case(case) for case in CASE_IDS}
+
+
+def test_csv_columns_exactly(csvs):
+    expected = (["t_s", "q1", "q2", "q3", "q4", "qd1", "qd2", "qd3", "qd4", "qdd1", "qdd2", "qdd3", "qdd4",
+                 "T1", "T2", "T3", "T4"] + [f"D{i}{j}" for i in range(1, 5) for j in range(1, 5)]
+                + ["h1", "h2", "h3", "h4", "C1", "C2", "C3", "C4", "clearance_m", "joint2_locked"])
+    for header, _ in csvs.values():
+        assert header == expected == CSV_COLUMNS
+
+
+@pytest.mark.parametrize("case", CASE_IDS)
+def test_csv_satisfies_lagrange_euler(csvs, case):
+    """T = D q̈ + h + C, recomputed from the CSV columns alone."""
+    _, col = csvs[case]
+    D = np.stack([[col[f"D{i}{j}"] for j in range(1, 5)] for i in range(1, 5)]).transpose(2, 0, 1)
+    qdd = np.column_stack([col[f"qdd{j}"] for j in range(1, 5)])
+    h = np.column_stack([col[f"h{j}"] for j in range(1, 5)])
+    C = np.column_stack([col[f"C{j}"] for j in range(1, 5)])
+    T = np.column_stack([col[f"T{j}"] for j in range(1, 5)])
+    assert np.allclose(np.einsum("nij,nj->ni", D, qdd) + h + C, T, rtol=1e-9, atol=1e-9)
+    assert np.allclose(D, D.transpose(0, 2, 1), atol=1e-10)
+    # and the paper's remark: joint 1's axis is parallel to gravity, so C1 = 0
+    assert np.abs(col["C1"]).max() <= 1e-12
+
+
+def test_csv_agrees_with_newton_euler(csvs):
+    _, col = csvs["2"]
+    q, qd, qdd, T = (np.column_stack([col[f"{k}{j}"] for j in range(1, 5)]) for k in ("q", "qd", "qdd", "T"))
+    assert np.allclose(paper_arm().inverse_dynamics(q, qd, qdd, method="newton-euler"), T, atol=1e-8)
+
+
+def test_joint2_locked_exactly_in_case_2(csvs, tables):
+    _, col = csvs["2"]
+    locked = col["joint2_locked"] == 1
+    assert set(np.unique(col["joint2_locked"])) == {0.0, 1.0}
+    table = tables["2"]
+    t7, t9 = table.starts[table.route.index("7")], table.starts[table.route.index("9")]
+    assert np.allclose(col["t_s"][locked][[0, -1]], [t7, t9])  # locked on arrival at 7, released at 9
+    assert np.all(col["qd2"][locked] == 0.0) and np.all(col["qdd2"][locked] == 0.0)
+    assert np.all(col["q2"][locked] == col["q2"][locked][0])
+    assert np.any(col["qd2"][~locked] != 0)  # joint 2 moves before the lock
+    assert np.abs(col["T2"][locked]).min() > 1.0  # the lock holds a real torque
+    for case in ("1", "direct"):
+        assert not np.any(csvs[case][1]["joint2_locked"])
+
+
+def test_locked_model_gives_the_same_torques(tables):
+    """While locked, the 3-joint model robot.lock(2) predicts T1, T3, T4 of the full model."""
+    table = tables["2"]
+    q2 = table.q[table.locked, 1][0]
+    small = paper_arm().lock(2, at=q2)
+    idx = [0, 2, 3]
+    T = small.inverse_dynamics(table.q[table.locked][:, idx], table.qd[table.locked][:, idx],
+                               table.qdd[table.locked][:, idx])
+    assert np.allclose(T, table.T[table.locked][:, idx], atol=1e-10)
+
+
+def test_clearance_claims(tables, csvs):
+    direct = min_clearance(tables["direct"])
+    one, two = min_clearance(tables["1"]), min_clearance(tables["2"])
+    assert direct["clearance_m"] < -0.02 and direct["link"] == 2 and direct["segment"] == "7->9"
+    assert direct["nearest_point"] == "8"
+    direct_links = tables["direct"].link_clearance.min(axis=0)
+    assert np.all(np.delete(direct_links, 1) > 0)  # only link 2 strikes
+    assert one["clearance_m"] > 0.02 and two["clearance_m"] > 0.02
+    for case in CASE_IDS:
+        assert np.allclose(csvs[case][1]["clearance_m"], tables[case].clearance, atol=1e-11)
+
+
+def test_same_initial_configuration_and_common_prefix(tables):
+    one, two, direct = tables["1"], tables["2"], tables["direct"]
+    assert np.array_equal(one.q[0], two.q[0]) and np.array_equal(one.q[0], direct.q[0])
+    k7 = int(np.rint(one.starts[one.route.index("7")] * 100))
+    assert np.array_equal(one.q[:k7], two.q[:k7])
+    # case II ends at 9 in the same posture as case I
+    assert np.allclose(one.q[-1], two.q[-1], atol=1e-9)
+    assert np.allclose(one.p[-1], two.p[-1]) and np.all(one.qd[-1] == 0) and np.all(two.qd[-1] == 0)
+
+
+def test_move_time_and_stats(tables):
+    slow = build_case("1", move_time_s=8.0)
+    assert slow.case_span[1] - slow.case_span[0] == pytest.approx(8.0)
+    fast, slow_stats = torque_stats(tables["1"], "case"), torque_stats(slow, "case")
+    assert np.all(slow_stats["rms_Nm"][[0]] < fast["rms_Nm"][[0]])  # slower: less inertial torque at joint 1
+    with pytest.raises(LedlibError, match="move time"):
+        build_case("1", move_time_s=-1)
+
+
+def test_atomic_csv_write_leaves_nothing_on_error(tables, tmp_path, monkeypatch):
+    import ledlib.cases
+
+    def broken_savetxt(handle, rows, **kwargs):
+        handle.write("t_s,q1\n0,")
+        raise OSError("disk full (simulated)")
+
+    monkeypatch.setattr(ledlib.cases.np, "savetxt", broken_savetxt)
+    target = tmp_path / "out.csv"
+    with pytest.raises(OSError, match="disk full"):
+        write_csv(tables["1"], target)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_atomic_csv_write_keeps_an_old_file_on_error(tmp_path, capsys):
+    target = tmp_path / "out.csv"
+    target.write_text("old\n")
+    bad = tmp_path / "cell.toml"
+    bad.write_text(resolve("data/workcell.toml").read_text().replace("[0.710, 0.000]", "[0.950, 0.000]"))
+    assert main(["case", "1", "--workcell", str(bad), "--csv", str(target)]) == 2
+    assert target.read_text() == "old\n" and sorted(p.name for p in tmp_path.iterdir()) == ["cell.toml", "out.csv"]
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "point 'P'" in err and "too far" in err
+
+
+@pytest.mark.parametrize("argv, needle", [
+    (["case", "1", "--workcell", "no/such.toml"], "file not found"),
+    (["case", "1", "--robot", "no/such_robot.toml"], "file not found"),
+    (["case", "2", "--csv", "/no/such/folder/x.csv"], "does not exist"),
+    (["case", "1", "--move-time", "0"], "move time"),
+])
+def test_bad_arguments_give_one_line_errors(argv, needle, capsys):
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and err.count("\n") == 1 and needle in err
+
+
+def test_csv_path_is_a_directory(tmp_path, capsys):
+    assert main(["case", "1", "--csv", str(tmp_path)]) == 2
+    assert "is a directory" in capsys.readouterr().err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_robot_of_another_structure_is_a_one_line_error(tmp_path, capsys):
+    text = resolve("data/robots/paper_arm.toml").read_text().replace("alpha_deg = 90.0", "alpha_deg = 0.0")
+    robot = tmp_path / "flat.toml"
+    robot.write_text(text)
+    assert main(["case", "1", "--robot", str(robot)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "link 1: field 'alpha'" in err
+
+
+def test_argparse_rejects_unknown_case(capsys):
+    with pytest.raises(SystemExit) as stop:
+        main(["case", "3"])
+    assert stop.value.code == 2 and "invalid choice" in capsys.readouterr().err
+
+
+def test_summary_is_printed(capsys):
+    assert main(["case", "direct"]) == 0
+    out = capsys.readouterr().out
+    assert "COLLISION" in out and "link 2" in out and "peak |T|" in out
+
+
+def test_widget_compute_render_and_panel():
+    from ledlib.case_widgets import case_response, case_torque_panel, render_response
+
+    base = case_response("1", 8, 5, 3, 1.5, 0.4, 0.4, 0.35, 0.15)
+    heavy = case_response("1", 8, 5, 3, 1.5, 0.4, 0.4, 0.35, 0.15, payload_kg=2.0)
+    assert base["error"] is None and base["T"].shape == (len(base["t"]), 4)
+    assert np.allclose(base["T"], base["inertial"] + base["h"] + base["C"])
+    assert heavy["stats"]["peak_Nm"][1] > base["stats"]["peak_Nm"][1]
+    slow = case_response("2", 8, 5, 3, 1.5, 0.4, 0.4, 0.35, 0.15, move_time_s=6.0)
+    assert slow["spans"][0][1] - slow["spans"][0][0] == pytest.approx(6.0)
+    short = case_response("1", 8, 5, 3, 1.5, 0.4, 0.2, 0.2, 0.15)
+    assert "out of reach" in short["error"]
+    text, figures = render_response(base)
+    assert "peak |T|" in text and len(figures) == 1 and len(figures[0].axes) == 4
+    assert render_response(short)[1] == []
+    panel = case_torque_panel("2")  # runs its callback once with the defaults
+    assert panel.result["error"] is None and len(panel.result["spans"]) == 1
+    assert all(not getattr(c, "continuous_update", False) for c in panel.controls.values())
+    panel.controls["l2"].value = 0.2  # unreachable: the panel reports it instead of raising
+    assert "cannot build the route" in panel.text
+
+
+def test_unreachable_sample_mid_segment_is_named(tmp_path):
+    from ledlib.workcell import load_workcell
+
+    text = resolve("data/workcell.toml").read_text()
+    text = text.replace('"7" = { xy_m = [0.505, -0.455]', '"7" = { xy_m = [0.300, 0.000]')
+    text = text.replace('"9" = { xy_m = [0.505, 0.455]', '"9" = { xy_m = [-0.300, 0.000]')
+    path = tmp_path / "through_the_column.toml"
+    path.write_text(text)
+    with pytest.raises(LedlibError, match=r"route of case direct, t = .* s \(segment 7->9\) .* joint-1 axis"):
+        build_case("direct", workcell=load_workcell(path), move_time_s=2.0)  # a sample at the midpoint
+
+
+def test_release_posture_mismatch_is_an_error(tmp_path):
+    from ledlib.workcell import load_workcell
+
+    text = resolve("data/workcell.toml").read_text().replace('"9" = { xy_m = [0.505, 0.455]',
+                                                             '"9" = { xy_m = [0.450, 0.455]')
+    path = tmp_path / "cell.toml"
+    path.write_text(text)
+    with pytest.raises(LedlibError, match=r"releases joint 2 at point '9'.*same distance"):
+        build_case("2", workcell=load_workcell(path))
