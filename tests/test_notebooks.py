@@ -60,10 +60,15 @@ def test_no_sys_path_edits(path):
         assert "sys.path" not in source(cell), f"{path.name}: code cell {k} touches sys.path; ledlib is installed"
 
 
-@pytest.mark.parametrize("path", PATHS, ids=lambda p: p.name)
+@pytest.mark.parametrize("path", PATHS[:-1], ids=lambda p: p.name)
 def test_links_to_the_next_notebook(path):
-    later = [p for p in PATHS if p.name > path.name]
-    if not later:
-        pytest.skip("the last notebook")
+    following = PATHS[PATHS.index(path) + 1]
     text = "\n".join(source(cell) for cell in cells(path, "markdown"))
-    assert f"]({later[0].name})" in text, f"{path.name} has no markdown link to the next notebook, {later[0].name}"
+    assert f"]({following.name})" in text, f"{path.name} has no markdown link to the next notebook, {following.name}"
+
+
+@pytest.mark.parametrize("path", PATHS, ids=lambda p: p.name)
+def test_notebook_links_open(path):
+    text = "\n".join(source(cell) for cell in cells(path, "markdown"))
+    for target in re.findall(r"\]\(([^)#]+\.ipynb)", text):
+        assert (path.parent / target).is_file(), f"{path.name} links to {target}, which does not exist"
