@@ -37,3 +37,12 @@ def test_environment_pins_every_requirement():
         assert sep and version, f"{line!r} is not pinned with =="
         names.add(name.lower())
     assert {"jupyterlab", "ipywidgets", "numpy", "sympy", "matplotlib", "pandas", "nbval", "pytest"} <= names
+
+
+def test_readme_python_tour_runs():
+    readme = (ROOT / "README.md").read_text()
+    (tour,) = re.findall(r"```python\n(.*?)```", readme, flags=re.S)
+    namespace = {}
+    exec(compile(tour, "README.md", "exec"), namespace)
+    assert namespace["locked"].joint_numbers == (1, 3, 4)
+    assert namespace["cf"].D.shape == (4, 4)
