@@ -17,6 +17,16 @@ def _cross(a, b):
     return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
+def _rotate(R, v):
+    """R v for rotations R (3, 3, N) and vectors v (3, N)."""
+    return R[:, 0] * v[0] + R[:, 1] * v[1] + R[:, 2] * v[2]
+
+
+def _rotate_back(R, v):
+    """Rᵀ v for rotations R (3, 3, N) and vectors v (3, N)."""
+    return R[0] * v[0] + R[1] * v[1] + R[2] * v[2]
+
+
 def _columns(frames, index, column):
     """Column ``column`` (3 rows) of the frames at ``index``: (len(index), 3, N)."""
     return np.ascontiguousarray(frames[:, index][:, :, :3, column].transpose(1, 2, 0))
@@ -55,15 +65,13 @@ def inverse_dynamics(chain, q, qd, qdd):
             acc = acc + 2 * _cross(w, z * qd[p]) + z * qdd[p]
         ref = o
         Rp = R[p]
-        r = Rp[:, 0] * chain.com[p, 0] + Rp[:, 1] * chain.com[p, 1] + Rp[:, 2] * chain.com[p, 2] + origin[p] - o
+        r = _rotate(Rp, chain.com[p][:, None]) + origin[p] - o
         f = chain.mass[p] * (acc + _cross(wd, r) + _cross(w, _cross(w, r)))
-        # inertia about the centre of mass in base axes: R I R^T, applied as R (I (R^T v))
-        w_local = Rp[0] * w[0] + Rp[1] * w[1] + Rp[2] * w[2]
-        wd_local = Rp[0] * wd[0] + Rp[1] * wd[1] + Rp[2] * wd[2]
-        Iw, Iwd = chain.inertia[p] @ w_local, chain.inertia[p] @ wd_local
-        to_base = lambda v, Rp=Rp: Rp[:, 0] * v[0] + Rp[:, 1] * v[1] + Rp[:, 2] * v[2]  # noqa: E731
+        # inertia about the centre of mass in base axes, R I Rᵀ, applied as R (I (Rᵀ v))
+        Iw = _rotate(Rp, chain.inertia[p] @ _rotate_back(Rp, w))
+        Iwd = _rotate(Rp, chain.inertia[p] @ _rotate_back(Rp, wd))
         force.append(f)
-        moment.append(to_base(Iwd) + _cross(w, to_base(Iw)) + _cross(r + o, f))  # about the base origin
+        moment.append(Iwd + _cross(w, Iw) + _cross(r + o, f))  # about the base origin
 
     tau = np.empty((n, N))
     f, m = 0.0, 0.0
