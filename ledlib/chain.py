@@ -9,7 +9,6 @@ import numpy as np
 
 from .dh import Q_PRISMATIC, Q_REVOLUTE, dh_matrix
 from .errors import LedlibError
-from .inertia import mass_properties
 
 
 class NumericChain:
@@ -27,9 +26,11 @@ class NumericChain:
     J : numpy.ndarray, (n, 4, 4)
         Pseudo-inertia of each moving link in its own frame, with the fixed links that
         follow it lumped in (``J ← J + T J_fixed T^T``), kg·m².
-    mass, com, inertia : numpy.ndarray, (n,), (n, 3), (n, 3, 3)
-        The same lumped bodies as mass (kg), centre of mass in the link frame (m) and inertia
-        about the centre of mass (kg·m²), for Newton–Euler.
+    mass, first_moment, inertia_origin : numpy.ndarray, (n,), (n, 3), (n, 3, 3)
+        The same lumped bodies for Newton–Euler, read straight off J (no division by the
+        mass, so bodies of zero mass from ``physical_check=False`` data stay consistent):
+        mass (kg), first moment ``m r̄`` in the link frame (kg·m) and inertia tensor about
+        the link frame's origin, ``tr(Σ)·E − Σ`` with ``Σ = J[:3, :3]`` (kg·m²).
     gravity : numpy.ndarray, (3,)
         m/s², base frame.
 
@@ -61,16 +62,15 @@ class NumericChain:
                       for link in links]
         self.J = self._lumped_pseudo_inertias(links)
         self.mass = self.J[:, 3, 3].copy()
-        self.com = np.zeros((self.n, 3))
-        self.inertia = np.zeros((self.n, 3, 3))
-        for p in range(self.n):
-            if self.mass[p] > 0:
-                _, self.com[p], self.inertia[p] = mass_properties(self.J[p])
+        self.first_moment = self.J[:, :3, 3].copy()
+        second_moment = self.J[:, :3, :3]
+        self.inertia_origin = (np.trace(second_moment, axis1=1, axis2=2)[:, None, None] * np.eye(3)
+                               - second_moment)
 
     def _lumped_pseudo_inertias(self, links):
         J = np.zeros((self.n, 4, 4))
         owner, to_owner = -1, np.eye(4)  # moving link a fixed link is attached to, and T_owner^k
-        for _i, link in enumerate(links):
+        for link in links:
             if link.moves:
                 owner += 1
                 to_owner = np.eye(4)
@@ -91,9 +91,12 @@ class NumericChain:
         ledlib.errors.LedlibError: q has shape (3,): expected (4,) or (N, 4) for a robot with 4 moving joints
         """
         try:
-            array = np.asarray(x, dtype=float)
+            array = np.asarray(x)
+            if array.dtype.kind in "bcmMSUV":  # booleans, complex numbers, times, text
+                raise TypeError
+            array = array.astype(float, copy=False)
         except (TypeError, ValueError):
-            raise LedlibError(f"{name} is not an array of numbers: {x!r}") from None
+            raise LedlibError(f"{name} is not an array of real numbers: {x!r}") from None
         if array.ndim not in (1, 2) or array.shape[-1] != self.n:
             raise LedlibError(
                 f"{name} has shape {array.shape}: expected ({self.n},) or (N, {self.n}) "

@@ -149,7 +149,7 @@ def _link(entry, where):
         raise LedlibError(_located(where, err)) from None
     for warning in caught:
         if warning.category is UserWarning:
-            warnings.warn(_located(where, warning.message), UserWarning, stacklevel=4)
+            warnings.warn(_located(where, warning.message), UserWarning, stacklevel=5)  # load_robot's caller
         else:
             warnings.warn_explicit(warning.message, warning.category, warning.filename, warning.lineno)
     return link

@@ -1,7 +1,8 @@
-"""Standard Denavit–Hartenberg link transforms A_i and forward kinematics T_0^i.
+"""Standard Denavit–Hartenberg link transforms A_i and the paper's derivative matrices Q_j.
 
 ``A_i = Rot_z(θ_i) · Trans_z(d_i) · Trans_x(a_i) · Rot_x(α_i)``; frame i sits at the distal
-end of link i. All functions are batched: angles and offsets broadcast over leading axes.
+end of link i; ``T_0^i = A_1 ⋯ A_i`` is built by :meth:`ledlib.chain.NumericChain.frames`
+(``Manipulator.fkine``). :func:`dh_matrix` is batched: its arguments broadcast.
 """
 
 import numpy as np
@@ -42,46 +43,3 @@ def dh_matrix(a, alpha, d, theta):
     A[..., 2, 1], A[..., 2, 2], A[..., 2, 3] = sa, ca, d
     A[..., 3, 3] = 1.0
     return A
-
-
-def chain_frames(transforms):
-    """Forward kinematics: T_0^i for i = 0..L from the link transforms A_1..A_L.
-
-    Parameters
-    ----------
-    transforms : sequence of L arrays, each ``S + (4, 4)``
-        A_1 … A_L, broadcastable against each other.
-
-    Returns
-    -------
-    numpy.ndarray, shape ``S + (L + 1, 4, 4)``
-        Index i holds T_0^i; index 0 is the identity (the base frame).
-
-    Examples
-    --------
-    >>> A = dh_matrix(1.0, 0.0, 0.0, 0.0)
-    >>> chain_frames([A, A])[2][:3, 3]
-    array([2., 0., 0.])
-    """
-    shape = np.broadcast_shapes(*(np.shape(A) for A in transforms)) if transforms else (4, 4)
-    frames = np.empty((*shape[:-2], len(transforms) + 1, 4, 4))
-    frames[..., 0, :, :] = np.eye(4)
-    for i, A in enumerate(transforms):
-        frames[..., i + 1, :, :] = frames[..., i, :, :] @ A
-    return frames
-
-
-def rigid_inverse(T):
-    """Inverse of homogeneous rigid transforms ``(..., 4, 4)`` without a general solve.
-
-    >>> T = dh_matrix(0.3, 0.7, 0.2, 1.1)
-    >>> bool(np.allclose(rigid_inverse(T) @ T, np.eye(4)))
-    True
-    """
-    R = T[..., :3, :3]
-    Rt = np.swapaxes(R, -1, -2)
-    inv = np.zeros_like(T)
-    inv[..., :3, :3] = Rt
-    inv[..., :3, 3] = -np.einsum("...ij,...j->...i", Rt, T[..., :3, 3])
-    inv[..., 3, 3] = 1.0
-    return inv

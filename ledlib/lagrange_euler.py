@@ -56,19 +56,22 @@ def _pair_operators(delta):
     return delta[:, np.minimum(j, k)] @ delta[:, np.maximum(j, k)]
 
 
-def u2_matrices(chain, q):
-    """U_ijk = ∂U_ij/∂q_k: (N, n, n, n, 4, 4), ``[:, i-1, j-1, k-1]``."""
-    T, delta = joint_operators(chain, chain.frames(q))
+def _u2_from(T, delta):
     U2 = _pair_operators(delta)[:, None] @ T[:, :, None, None]
-    n = chain.n
+    n = T.shape[1]
     i, j, k = np.meshgrid(np.arange(n), np.arange(n), np.arange(n), indexing="ij")
     return U2 * ((j <= i) & (k <= i))[None, ..., None, None]
+
+
+def u2_matrices(chain, q):
+    """U_ijk = ∂U_ij/∂q_k: (N, n, n, n, 4, 4), ``[:, i-1, j-1, k-1]``."""
+    return _u2_from(*joint_operators(chain, chain.frames(q)))
 
 
 def _trace_products(A, UJ):
     """Σ_j Tr(A_j… J_j U_ji^T) given A (N, j, …, 4, 4) and UJ = U J (N, j, i, 4, 4)."""
     N, n = UJ.shape[:2]
-    A = A.reshape(N, n, -1, 16)
+    A = A.reshape(N, n, int(np.prod(A.shape[2:-2])), 16)
     return np.einsum("njxa,njia->nix", A, UJ.reshape(N, n, n, 16))
 
 
@@ -80,8 +83,9 @@ def inertia_matrix(chain, q):
 
 def christoffel(chain, q):
     """h_ikm: (N, n, n, n), ``[:, i-1, k-1, m-1]``, kg·m² (paper eq 3)."""
-    U = u_matrices(chain, q)
-    return _trace_products(u2_matrices(chain, q), U @ chain.J[None, :, None]).reshape((len(q),) + (chain.n,) * 3)
+    T, delta = joint_operators(chain, chain.frames(q))
+    UJ = _u_from(T, delta) @ chain.J[None, :, None]
+    return _trace_products(_u2_from(T, delta), UJ).reshape((len(q),) + (chain.n,) * 3)
 
 
 def _velocity_products(delta, qd):
@@ -107,19 +111,10 @@ def _gravity(chain, U):
     return -np.einsum("njib,jb->ni", np.einsum("a,njiab->njib", G, U), chain.J[:, :, 3])
 
 
-def _terms(chain, q, qd=None):
-    """D, h (if q̇ given) and C from one evaluation of the frames and U_ij."""
-    T, delta = joint_operators(chain, chain.frames(q))
-    U = _u_from(T, delta)
-    UJ = U @ chain.J[None, :, None]
-    D = _trace_products(U, UJ)
-    C = _gravity(chain, U)
-    if qd is None:
-        return D, None, C
+def _velocity_terms(T, delta, UJ, qd):
     # Σ_km U_ikm q̇_k q̇_m = W_i T_i: the velocities contracted before the trace (O(n³), not O(n⁴))
     accel_like = _velocity_products(delta, qd) @ T
-    h = _trace_products(accel_like[:, :, None], UJ)[..., 0]
-    return D, h, C
+    return _trace_products(accel_like[:, :, None], UJ)[..., 0]
 
 
 def velocity_terms(chain, q, qd):
@@ -128,7 +123,8 @@ def velocity_terms(chain, q, qd):
     Contracts the velocities before the trace, ``h_i = Σ_j Tr((Σ_km U_jkm q̇_k q̇_m) J_j U_ji^T)``,
     which equals ``Σ_km h_ikm q̇_k q̇_m`` at O(n³) instead of O(n⁴) cost per sample.
     """
-    return _terms(chain, q, qd)[1]
+    T, delta = joint_operators(chain, chain.frames(q))
+    return _velocity_terms(T, delta, _u_from(T, delta) @ chain.J[None, :, None], qd)
 
 
 def gravity_terms(chain, q):
@@ -137,6 +133,9 @@ def gravity_terms(chain, q):
 
 
 def inverse_dynamics(chain, q, qd, qdd):
-    """T = D q̈ + h + C: (N, n), N·m (paper eq 4)."""
-    D, h, C = _terms(chain, q, qd)
-    return (D @ qdd[:, :, None])[..., 0] + h + C
+    """T = D q̈ + h + C: (N, n), N·m (paper eq 4), from one evaluation of the frames and U_ij."""
+    T, delta = joint_operators(chain, chain.frames(q))
+    U = _u_from(T, delta)
+    UJ = U @ chain.J[None, :, None]
+    D = _trace_products(U, UJ)
+    return (D @ qdd[:, :, None])[..., 0] + _velocity_terms(T, delta, UJ, qd) + _gravity(chain, U)

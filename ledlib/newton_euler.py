@@ -11,6 +11,9 @@ import numpy as np
 
 from .lagrange_euler import inertia_matrix
 
+#: Relative size of D's smallest eigenvalue below which forward dynamics refuses a sample.
+SINGULAR = 1e-12
+
 
 def _cross(a, b):
     """Cross products of (3, N) arrays, column by column."""
@@ -63,15 +66,18 @@ def inverse_dynamics(chain, q, qd, qdd):
             w = w + z * qd[p]
         else:
             acc = acc + 2 * _cross(w, z * qd[p]) + z * qdd[p]
-        ref = o
-        Rp = R[p]
-        r = _rotate(Rp, chain.com[p][:, None]) + origin[p] - o
-        f = chain.mass[p] * (acc + _cross(wd, r) + _cross(w, _cross(w, r)))
-        # inertia about the centre of mass in base axes, R I Rᵀ, applied as R (I (Rᵀ v))
-        Iw = _rotate(Rp, chain.inertia[p] @ _rotate_back(Rp, w))
-        Iwd = _rotate(Rp, chain.inertia[p] @ _rotate_back(Rp, wd))
+        arm = origin[p] - o
+        acc = acc + _cross(wd, arm) + _cross(w, _cross(w, arm))  # the link frame's origin
+        ref, Rp = origin[p], R[p]
+        # Newton and Euler about the link origin, from the first moment h = m r̄ and the inertia
+        # about the origin (no division by the mass): f = m a + ω̇×h + ω×(ω×h),
+        # n = I ω̇ + ω×(I ω) + h×a, with I = R I_o Rᵀ applied as R (I_o (Rᵀ v))
+        h = _rotate(Rp, chain.first_moment[p][:, None])
+        f = chain.mass[p] * acc + _cross(wd, h) + _cross(w, _cross(w, h))
+        Iw = _rotate(Rp, chain.inertia_origin[p] @ _rotate_back(Rp, w))
+        Iwd = _rotate(Rp, chain.inertia_origin[p] @ _rotate_back(Rp, wd))
         force.append(f)
-        moment.append(Iwd + _cross(w, Iw) + _cross(r + o, f))  # about the base origin
+        moment.append(Iwd + _cross(w, Iw) + _cross(h, acc) + _cross(ref, f))  # about the base origin
 
     tau = np.empty((n, N))
     f, m = 0.0, 0.0
@@ -85,8 +91,16 @@ def inverse_dynamics(chain, q, qd, qdd):
 def forward_dynamics(chain, q, qd, tau):
     """Joint accelerations q̈ = D⁻¹ (T − h − C), (N, n).
 
-    The bias ``h + C`` comes from Newton–Euler at q̈ = 0, D from the trace formula.
+    The bias ``h + C`` comes from Newton–Euler at q̈ = 0, D from the trace formula. Where D is
+    singular (smallest eigenvalue below ``SINGULAR`` times the largest — e.g. rod links all on
+    joint 1's axis, which then have no inertia about it) there is no acceleration to give: those
+    rows are NaN, for the caller to report.
     """
     bias = inverse_dynamics(chain, q, qd, np.zeros_like(q))
     D = inertia_matrix(chain, q)
-    return np.linalg.solve(D, (tau - bias)[..., None])[..., 0]
+    eigenvalues = np.linalg.eigvalsh(D)
+    singular = eigenvalues[:, 0] <= SINGULAR * np.abs(eigenvalues[:, -1])
+    D[singular] = np.eye(chain.n)
+    qdd = np.linalg.solve(D, (tau - bias)[..., None])[..., 0]
+    qdd[singular] = np.nan
+    return qdd

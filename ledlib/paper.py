@@ -17,10 +17,19 @@ tool point. ``data/robots/paper_arm.toml`` holds the default numbers and where t
 import sympy as sp
 
 from .data import DATA_DIR, read_toml
+from .errors import LedlibError
 from .inertia import rod
 from .robot import Link, Manipulator
 
 PAPER_ARM_FILE = DATA_DIR / "robots" / "paper_arm.toml"
+
+
+def _negative_or_zero(value, allow_zero=False):
+    """True for a number below zero (or at zero); False for a symbol that cannot be decided."""
+    value = sp.sympify(value)
+    if not value.is_number:
+        return bool(value.is_negative) or (not allow_zero and bool(value.is_zero))
+    return float(value) < 0 or (not allow_zero and float(value) == 0)
 _AXES = ("-y", "-x", "-x", "-x")
 
 
@@ -60,10 +69,13 @@ def paper_arm(masses=None, lengths=None, payload=0.0, gravity=9.81):
         lengths = lengths if lengths is not None else [link["length_m"] for link in doc["links"]]
     masses, lengths = list(masses), list(lengths)
     if len(masses) != 4 or len(lengths) != 4:
-        from .errors import LedlibError
         raise LedlibError(f"paper_arm: needs 4 masses and 4 lengths, got {len(masses)} and {len(lengths)}")
+    if _negative_or_zero(gravity, allow_zero=True):
+        raise LedlibError(f"paper_arm: gravity g = {gravity} m/s² is negative: gravity is (0, 0, -g), g >= 0")
     links = []
     for i, (mass, length, axis) in enumerate(zip(masses, lengths, _AXES, strict=True), start=1):
+        if _negative_or_zero(length):
+            raise LedlibError(f"paper_arm: link {i}: field 'length': {length} m is not positive")
         com, inertia = rod(mass, length, axis)
         dh = dict(a=0, alpha=sp.pi / 2, d=length) if i == 1 else dict(a=length, alpha=0, d=0)
         links.append(Link(**dh, theta=0, mass=mass, com=com, inertia=inertia, name=f"paper_arm: link {i}"))

@@ -43,7 +43,7 @@ def _vector(values, where, field, shape):
     """A flat list of scalars from an array-like of the given shape."""
     array = np.array(values.tolist() if isinstance(values, sp.MatrixBase) else values, dtype=object)
     if array.shape != shape:
-        raise LedlibError(f"{where}: field '{field}': expected shape {shape}, got {values!r}")
+        raise LedlibError(f"{where}: field '{field}': expected shape {shape}, got shape {array.shape}: {values!r}")
     return [_scalar(x, where, field) for x in array.ravel()]
 
 
@@ -124,7 +124,7 @@ class Link:
             text = f"{where}: field '{field}': {message}"
             if self.physical_check:
                 raise LedlibError(text)
-            warnings.warn(text + " (physical_check=False)", UserWarning, stacklevel=4)
+            warnings.warn(text + " (physical_check=False)", UserWarning, stacklevel=3)  # the Link(...) call
 
     @property
     def moves(self):
@@ -193,9 +193,12 @@ class Manipulator:
         if not _inertia.is_symbolic(self.gravity):
             self.gravity = np.array(self.gravity, dtype=float)
         self.n = sum(link.moves for link in self.links)
-        numbers = tuple(range(1, self.n + 1)) if joint_numbers is None else tuple(int(j) for j in joint_numbers)
-        if len(numbers) != self.n:
-            raise LedlibError(f"joint_numbers {numbers} does not have one entry per moving joint ({self.n})")
+        numbers = tuple(range(1, self.n + 1)) if joint_numbers is None else tuple(joint_numbers)
+        if (len(numbers) != self.n or len(set(numbers)) != len(numbers)
+                or not all(isinstance(j, (int, np.integer)) and not isinstance(j, bool) and j >= 1 for j in numbers)):
+            raise LedlibError(f"joint_numbers {numbers}: expected {self.n} distinct whole numbers >= 1, "
+                              f"one per moving joint")
+        numbers = tuple(int(j) for j in numbers)
         self.joint_numbers = numbers
         self.is_symbolic = any(link.is_symbolic for link in self.links) or _inertia.is_symbolic(self.gravity)
         self._chain = None
@@ -221,9 +224,11 @@ class Manipulator:
         >>> locked.lock(3, at=0.0).joint_numbers
         (1, 4)
         """
-        if isinstance(joint, bool) or not isinstance(joint, (int, np.integer)) or joint not in self.joint_numbers:
-            raise LedlibError(f"lock: joint {joint!r} is out of range: this robot's joints are "
-                              f"{', '.join(map(str, self.joint_numbers)) or 'none'}")
+        joints = ", ".join(map(str, self.joint_numbers)) or "none"
+        if isinstance(joint, bool) or not isinstance(joint, (int, np.integer)):
+            raise LedlibError(f"lock: joint {joint!r} is not a whole number: this robot's joints are {joints}")
+        if joint not in self.joint_numbers:
+            raise LedlibError(f"lock: joint {joint!r} is out of range: this robot's joints are {joints}")
         position = self.joint_numbers.index(joint)
         at = _scalar(at, "lock", "at")
         index = [i for i, link in enumerate(self.links) if link.moves][position]
@@ -325,7 +330,8 @@ class Manipulator:
         Returns
         -------
         numpy.ndarray, (n, n) or (N, n, n)
-            kg·m² (revolute rows and columns), kg (prismatic).
+            kg·m² between two revolute joints, kg between two prismatic ones, kg·m between
+            one of each.
 
         Examples
         --------
@@ -479,6 +485,11 @@ class Manipulator:
         numpy.ndarray, (n,) or (N, n)
             rad/s² (m/s²).
 
+        Raises
+        ------
+        LedlibError
+            Where D(q) is singular (a joint that moves no mass), naming the first such sample.
+
         Examples
         --------
         >>> from ledlib import paper_arm
@@ -489,7 +500,15 @@ class Manipulator:
         [0.3, 0.1, -2.0, 1.0]
         """
         from . import newton_euler
-        return self._apply(newton_euler.forward_dynamics, q, qd, tau, names=("q", "qd", "tau"))
+        qdd = self._apply(newton_euler.forward_dynamics, q, qd, tau, names=("q", "qd", "tau"))
+        singular = np.flatnonzero(np.isnan(np.atleast_2d(qdd)).any(axis=1))
+        if singular.size:
+            first = np.atleast_2d(np.asarray(q, dtype=float))[singular[0]]
+            raise LedlibError(
+                f"forward_dynamics: D(q) is singular at {singular.size} sample(s), the first at index "
+                f"{singular[0]}, q = {np.round(first, 6).tolist()} rad: some joint moves no mass there "
+                f"(e.g. rod links all on joint 1's axis)")
+        return qdd
 
     def _apply(self, function, q, *rates, names=("q", "qd", "qdd")):
         """Check the inputs, run a numeric kernel over blocks of samples, undo the batching."""
@@ -502,10 +521,14 @@ class Manipulator:
             given = ", ".join(f"{name} {np.shape(x)}" for x, name in zip(inputs, names, strict=False))
             raise LedlibError(f"mismatched shapes: {given}; all must be (n,) or the same (N, n)")
         arrays = [b for b, _ in batches]
-        # cache-sized blocks of samples: each kernel is vectorised over a block
-        blocks = [function(chain, *(x[start:start + SAMPLE_BLOCK] for x in arrays))
-                  for start in range(0, len(arrays[0]), SAMPLE_BLOCK)]
-        result = blocks[0] if len(blocks) == 1 else np.concatenate(blocks)
+        # cache-sized blocks of samples: each kernel call is vectorised over one block
+        count = len(arrays[0])
+        result = function(chain, *(x[:SAMPLE_BLOCK] for x in arrays))
+        if count > SAMPLE_BLOCK:
+            first, result = result, np.empty((count, *result.shape[1:]))
+            result[:SAMPLE_BLOCK] = first
+            for start in range(SAMPLE_BLOCK, count, SAMPLE_BLOCK):
+                result[start:start + SAMPLE_BLOCK] = function(chain, *(x[start:start + SAMPLE_BLOCK] for x in arrays))
         return result[0] if batches[0][1] else result
 
     def __repr__(self):

@@ -5,9 +5,8 @@ built here from elementary matrices, and hand geometry.
 """
 
 import numpy as np
-import pytest
 
-from ledlib.dh import Q_PRISMATIC, Q_REVOLUTE, chain_frames, dh_matrix, rigid_inverse
+from ledlib.dh import Q_PRISMATIC, Q_REVOLUTE, dh_matrix
 
 
 def rot_z(t):
@@ -76,54 +75,3 @@ def test_q_matrices_are_the_joint_derivatives(rng):
         dd = (dh_matrix(a, alpha, d + step, theta) - dh_matrix(a, alpha, d - step, theta)) / (2 * step)
         np.testing.assert_allclose(Q_REVOLUTE @ A, dtheta, atol=1e-8)
         np.testing.assert_allclose(Q_PRISMATIC @ A, dd, atol=1e-8)
-
-
-def test_chain_frames_products(rng):
-    params = rng.uniform(-2, 2, (4, 4))
-    A = [explicit_dh(*p) for p in params]
-    frames = chain_frames([dh_matrix(*p) for p in params])
-    assert frames.shape == (5, 4, 4)
-    np.testing.assert_array_equal(frames[0], np.eye(4))
-    expected = np.eye(4)
-    for i in range(4):
-        expected = expected @ A[i]
-        np.testing.assert_allclose(frames[i + 1], expected, atol=1e-14)
-
-
-def test_chain_frames_planar_arm_by_hand():
-    # two links of 1 m and 0.5 m, joints at 30° and 45°: the tip at (c30 + 0.5 c75, s30 + 0.5 s75)
-    t1, t2 = np.radians(30), np.radians(45)
-    frames = chain_frames([dh_matrix(1.0, 0, 0, t1), dh_matrix(0.5, 0, 0, t2)])
-    np.testing.assert_allclose(frames[1][:3, 3], [np.cos(t1), np.sin(t1), 0], atol=1e-15)
-    np.testing.assert_allclose(frames[2][:3, 3], [np.cos(t1) + 0.5 * np.cos(t1 + t2),
-                                                  np.sin(t1) + 0.5 * np.sin(t1 + t2), 0], atol=1e-15)
-
-
-def test_chain_frames_batched_and_broadcast(rng):
-    theta = rng.uniform(-2, 2, (6, 3))
-    A = dh_matrix(0.3, 0.2, 0.1, theta)  # (6, 3, 4, 4)
-    fixed = dh_matrix(0.4, 1.0, 0.0, 0.5)  # (4, 4) broadcasts against (6, 4, 4)
-    frames = chain_frames([A[:, 0], fixed, A[:, 1], A[:, 2]])
-    assert frames.shape == (6, 5, 4, 4)
-    for s in range(6):
-        single = chain_frames([A[s, 0], fixed, A[s, 1], A[s, 2]])
-        np.testing.assert_allclose(frames[s], single, atol=1e-15)
-
-
-def test_chain_frames_of_no_links_is_the_base():
-    np.testing.assert_array_equal(chain_frames([]), np.eye(4)[None])
-
-
-def test_rigid_inverse(rng):
-    T = dh_matrix(*rng.uniform(-2, 2, (4, 8)))
-    inv = rigid_inverse(T)
-    np.testing.assert_allclose(inv, np.linalg.inv(T), atol=1e-14)
-    np.testing.assert_allclose(inv @ T, np.broadcast_to(np.eye(4), T.shape), atol=1e-14)
-    single = explicit_dh(0.3, 0.7, 0.2, 1.1)
-    np.testing.assert_allclose(rigid_inverse(single), np.linalg.inv(single), atol=1e-15)
-
-
-@pytest.mark.parametrize("shape", [(), (3,), (2, 5)])
-def test_rigid_inverse_keeps_shape(shape):
-    T = np.broadcast_to(explicit_dh(0.1, 0.2, 0.3, 0.4), (*shape, 4, 4)).copy()
-    assert rigid_inverse(T).shape == (*shape, 4, 4)

@@ -440,3 +440,45 @@ def test_batches_larger_than_one_sample_block(paper):
         for part in (slice(0, 3), slice(SAMPLE_BLOCK - 2, N)):
             np.testing.assert_allclose(whole[part], f(q[part], qd[part], qdd[part]), rtol=1e-13, atol=1e-12,
                                        err_msg=name)
+
+
+# -- empty batches, singular D, opt-out bodies ---------------------------------------------------
+def test_empty_batches_keep_their_shapes(paper):
+    empty = np.zeros((0, 4))
+    assert paper.fkine(empty).shape == (0, 5, 4, 4)
+    assert paper.inertia_matrix(empty).shape == (0, 4, 4)
+    assert paper.christoffel(empty).shape == (0, 4, 4, 4)
+    for method in ("lagrange-euler", "newton-euler"):
+        assert paper.inverse_dynamics(empty, empty, empty, method=method).shape == (0, 4)
+    assert paper.velocity_terms(empty, empty).shape == (0, 4)
+    assert paper.forward_dynamics(empty, empty, empty).shape == (0, 4)
+
+
+def test_forward_dynamics_refuses_a_singular_inertia_matrix(paper):
+    # rods pointing straight up all lie on joint 1's axis: nothing resists joint 1, D_11 = 0
+    upright = np.radians([[10.0, 20.0, 30.0, 40.0], [0.0, 90.0, 0.0, 0.0], [0.0, 90.0, 0.0, 0.0]])
+    with pytest.raises(LedlibError, match=r"singular at 2 sample\(s\), the first at index 1, q = \[0.0, 1.570796"):
+        paper.forward_dynamics(upright, np.zeros((3, 4)), np.ones((3, 4)))
+    q = upright[0]
+    assert np.allclose(paper.forward_dynamics(q, np.zeros(4), paper.gravity_terms(q)), 0.0)
+
+
+def test_singular_sample_is_named_by_its_place_in_a_long_batch(paper):
+    q = np.tile(np.radians([10.0, 20.0, 30.0, 40.0]), (5000, 1))
+    q[4500] = np.radians([0.0, 90.0, 0.0, 0.0])  # beyond the first block of samples
+    with pytest.raises(LedlibError, match="the first at index 4500"):
+        paper.forward_dynamics(q, np.zeros_like(q), np.zeros_like(q))
+
+
+@pytest.mark.parametrize("mass", [0.0, -1.5])
+def test_both_methods_agree_on_opt_out_bodies(mass):
+    # published data may break physical consistency; both methods must still model the same J
+    with pytest.warns(UserWarning, match="physical_check=False"):
+        odd = Link(a=0.3, alpha=0.4, mass=mass, com=(0.1, 0.0, 0.05), inertia=np.diag([0.02, 0.03, 0.04]),
+                   physical_check=False)
+    robot = Manipulator([Link(a=0.5, mass=2.0, com=(-0.25, 0, 0), inertia=np.diag([0.001, 0.04, 0.04])), odd])
+    rng = np.random.default_rng(5)
+    q, qd, qdd = rng.normal(size=(3, 20, 2))
+    le = robot.inverse_dynamics(q, qd, qdd)
+    ne = robot.inverse_dynamics(q, qd, qdd, method="newton-euler")
+    assert np.allclose(le, ne, rtol=1e-12, atol=1e-12 * np.abs(le).max())

@@ -128,9 +128,10 @@ def test_bad_gravity(gravity):
         Manipulator([Link()], gravity=gravity)
 
 
-def test_joint_numbers_must_match_moving_joints():
-    with raises_naming("joint_numbers", "(1, 2, 3)", "(2)"):
-        Manipulator([Link(), Link()], joint_numbers=(1, 2, 3))
+@pytest.mark.parametrize("numbers", [(1, 2, 3), (2, 2), (0, 1), (1.0, 2), (True, 2)])
+def test_joint_numbers_must_be_distinct_whole_numbers_one_per_joint(numbers):
+    with raises_naming("joint_numbers", str(numbers), "expected 2 distinct whole numbers >= 1"):
+        Manipulator([Link(), Link()], joint_numbers=numbers)
 
 
 # -- joint-space inputs -----------------------------------------------------------------------
@@ -159,7 +160,7 @@ def test_non_finite_q(arm, method, bad):
 
 
 def test_non_numeric_q(arm):
-    with raises_naming("q is not an array of numbers"):
+    with raises_naming("q is not an array of real numbers"):
         arm.inertia_matrix(["a", "b", "c", "d"])
 
 
@@ -468,3 +469,33 @@ def test_dynamics_of_a_robot_without_moving_joints():
         rigid.inertia_matrix([])
     with raises_naming("no moving joints"):
         paper_arm().lock(1, 0.0).lock(2, 0.0).lock(3, 0.0).lock(4, 0.0).inverse_dynamics([], [], [])
+
+
+@pytest.mark.parametrize("q", [np.ones(4, dtype=complex), np.ones(4, dtype=bool), ["0.1", "0.2", "0.3", "0.4"],
+                               [[0.0, 0.0, 0.0, 0.0], [0.0, 0.0]]])
+def test_q_must_be_real_numbers(arm, q):
+    with raises_naming("q is not an array of real numbers"):
+        arm.inverse_dynamics(q, np.zeros(4), np.zeros(4))
+
+
+def test_lock_says_when_the_joint_is_not_a_whole_number(arm):
+    with raises_naming("lock: joint 2.0 is not a whole number", "joints are 1, 2, 3, 4"):
+        arm.lock(2.0, at=0.0)
+
+
+@pytest.mark.parametrize("lengths", [(0.4, 0.4, 0.35, 0.0), (0.4, -0.4, 0.35, 0.15)])
+def test_paper_arm_lengths_must_be_positive(lengths):
+    bad = next(i for i, value in enumerate(lengths, start=1) if value <= 0)
+    with raises_naming(f"paper_arm: link {bad}", "field 'length'", "not positive"):
+        paper_arm(lengths=lengths)
+
+
+def test_paper_arm_gravity_must_point_down():
+    with raises_naming("paper_arm: gravity g = -9.81", "g >= 0"):
+        paper_arm(gravity=-9.81)
+    assert np.allclose(paper_arm(gravity=0.0).gravity_terms(np.zeros(4)), 0.0)  # weightless is allowed
+
+
+def test_shape_errors_print_the_shape(arm):
+    with raises_naming("field 'gravity'", "expected shape (3,), got shape (2,)"):
+        Manipulator(arm.links, gravity=(0.0, -9.81))
