@@ -17,7 +17,7 @@ def test_ci_runs_the_readme_test_command_exactly():
     assert "jupyter lab" in open_command and "environment.txt" in open_command
     assert "pytest" in test_command and "environment.txt" in test_command
     ci_lines = [line.strip() for line in (ROOT / ".ci" / "run").read_text().splitlines()]
-    assert test_command in ci_lines
+    assert ci_lines[-1] == test_command  # the last line, so its status is the script's
 
 
 def test_ci_script_stops_on_failure():
