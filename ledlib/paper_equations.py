@@ -9,7 +9,7 @@ U-matrix sums) and says whether they are equal and, if not, what the difference 
 Readings of the locked model (joint 2 locked, paper section 3). The paper stars the locked
 model's coefficients and uses two numberings:
 
-* **positions** — the model's own joints 1, 2, 3 are the arm's joints 1, 3, 4. Eqs 19–26 and
+* **positions** — the model's own joints 1, 2, 3 are the arm's joints 1, 3, 4. Eqs 19–27 and
   30 need this reading (``D_22^*`` is the inertia of joint 3, ``D_23^*`` couples joints 3, 4).
 * **joints** — the arm's numbers 1, 3, 4, with 2 meaning the locked joint (its rate and
   acceleration are zero). Eqs 16–18, 28, 29, 31 and 32 are printed in this numbering.
@@ -78,7 +78,8 @@ ANGLES = {c("2"): sp.cos(q2_0), c("3"): sp.cos(q2_0 + q3), c("34"): sp.cos(q2_0 
 
 # -- eq 2: the Lagrangian ------------------------------------------------------------------------
 #: Eq 2's kinetic part as printed: L_K = Σ_i Σ_{j≤i} Σ_{k≤l} Tr(U_ij J_i U_ikᵀ) q̇_i q̇_k, as
-#: (factor, which rates multiply, upper limit of k).
+#: (factor, which rates multiply, upper limit of k). The printed limit ``l`` is defined nowhere;
+#: read as i or as n it gives the same sum (U_ik = 0 for k > i), so it is no misprint.
 EQ2_PRINTED = {"factor": sp.Integer(1), "rates": "i k", "k_upper": "l"}
 EQ2_DERIVED = {"factor": sp.Rational(1, 2), "rates": "j k", "k_upper": "i"}
 
@@ -133,11 +134,10 @@ EQ15 = {
     (2, 2): [(2, 2, 2), (3, 2, 2), (4, 2, 2)],
     (2, 3): [(3, 3, 2), (4, 3, 2)],
     (2, 4): [(4, 4, 2)],
-    (3, 3): [(3, 3, 3), (4, 4, 3)],
+    (3, 3): [(3, 3, 3), (4, 3, 3)],
     (3, 4): [(4, 4, 3)],
     (4, 4): [(4, 4, 4)],
 }
-EQ15[(3, 3)] = [(3, 3, 3), (4, 3, 3)]  # printed: Tr(U33 J3 U33ᵀ) + Tr(U43 J4 U43ᵀ)
 #: Eqs 19 (diagonal) and 20 (off-diagonal), positions 1..3.
 EQ19_20 = {
     (1, 1): [(1, 1, 1), (2, 1, 1), (3, 1, 1)],
@@ -161,6 +161,15 @@ EQ21_26 = {
     "25": ("D_13^*", (1, 3), sp.Integer(0)),
     "26": ("D_23^*", (2, 3), m4 * l4 * (l4 / 3 + l3 * c("4") / 2)),
 }
+#: Eq 21 read term by term: (printed term, derived term) pairs, 0 for a missing or extra term.
+#: The verdict checks that they account for derived − printed exactly.
+EQ21_CORRECTIONS = [
+    (m2 * l2**2 * (sp.Rational(1, 2) - c("2") + c("2") ** 2), m2 * l2**2 * c("2") ** 2 / 3),
+    (m1 * l2**2 * c("2") ** 2, sp.Integer(0)),
+    (m2 * l2 * l3 * c("2") * c("3"), m3 * l2 * l3 * c("2") * c("3")),
+    (m4 * l3 * l4 * c("2") * c("34"), m4 * l3 * l4 * c("3") * c("34")),
+    (sp.Integer(0), 2 * m4 * l2 * l3 * c("2") * c("3")),
+]
 
 # -- eqs 6–9: eq 3 written out for the first four joints -----------------------------------------
 def _printed_row(i, d_pairs):
@@ -215,7 +224,8 @@ class Verdict:
     reading : str
         The numbering and angle reading used.
     details : tuple of str
-        Which term, index or factor differs.
+        Which term, index or factor differs, and notes on printed terms that vanish (a locked
+        joint's rate, an identically zero coefficient) and on harmless readings (eq 2's ``l``).
     """
 
     eq: str
@@ -283,12 +293,28 @@ def _term_details(difference):
     return ("derived − printed = " + sp.sstr(difference, order="lex"),)
 
 
-def _closed(eq, name, printed, derived, reading, angles=None):
+def _closed(eq, name, printed, derived, reading, angles=None, corrections=()):
+    """A printed closed form against the derived one; ``corrections``: (printed, derived) term pairs."""
     angles = ANGLES if angles is None else angles
     derived_paper = sp.expand(to_paper_symbols(derived, angles))
     difference = sp.expand(derived_paper - printed)
     equal = difference == 0 or _vanishes(printed.xreplace(angles) - derived)
-    return Verdict(eq, name, equal, 0 if equal else difference, reading, () if equal else _term_details(difference))
+    if equal:
+        return Verdict(eq, name, True, 0, reading, ())
+    details = []
+    if corrections:
+        printed_terms = set(sp.Add.make_args(sp.expand(printed)))
+        listed = all(set(sp.Add.make_args(sp.expand(p))) <= printed_terms for p, _ in corrections if p != 0)
+        accounted = sp.expand(sum(d - p for p, d in corrections) - difference) == 0
+        if listed and accounted:
+            for p, d in corrections:
+                p, d = (sp.sstr(x) for x in (p, d))
+                details.append(f"term {d} missing" if p == "0" else f"term {p} should not be there" if d == "0"
+                               else f"printed {p} should be {d}")
+            details.append(f"these {len(corrections)} corrections account for derived − printed exactly (checked)")
+        else:
+            details.append("the listed term corrections do not account for the difference")
+    return Verdict(eq, name, False, difference, reading, (*details, *_term_details(difference)))
 
 
 def _matrix(eq, name, printed, derived, reading):
@@ -367,14 +393,28 @@ def _gravity_verdicts(table, locked):
         if not value_ok:
             details += (f"value {value:.6g} differs from derived {C_num[position[i] - 1]:.6g}",)
         elif details:
-            details += ("its value is still right: every G U_j1 is zero (joint 1 is vertical)",)
+            vertical = all(np.allclose(G @ U[j, 0], 0.0, atol=1e-12) for j in range(len(links)))
+            reason = ": G U_j1 = 0 for every link j (joint 1 is vertical; checked)" if vertical else ""
+            details += (f"its value is still right{reason}",)
         out.append(Verdict(eq, name, not details, 0, reading, details))
     return out
 
 
+def _digits(sym):
+    return [int(x) for x in sym.name[3:-1]]
+
+
+def _coefficient(kind, digits):
+    return (D if kind == "D" else h)(*digits)
+
+
 def _canonical(sym, pos, locked):
-    """A printed D/h symbol in canonical form (symmetric indices sorted), or 0 if it is zero."""
-    digits = [int(x) for x in sym.name[3:-1]]
+    """A printed D/h symbol in canonical form (symmetric indices sorted), or 0 if it is zero.
+
+    Zero either because an index is the locked joint (its rate and acceleration are zero) or
+    because the coefficient is identically zero; :func:`_dropped_terms` reports both.
+    """
+    digits = _digits(sym)
     if any(pos.get(x) is None for x in digits):
         return sp.Integer(0)  # the locked joint: its rate and acceleration are zero
     if sym.name.startswith("D_"):
@@ -382,6 +422,78 @@ def _canonical(sym, pos, locked):
         return D(min(a, b), max(a, b)) if locked.D[pos[a] - 1, pos[b] - 1] != 0 else sp.Integer(0)
     a, b, c_ = digits
     return h(a, min(b, c_), max(b, c_)) if locked.christoffel(pos[a], pos[b], pos[c_]) != 0 else sp.Integer(0)
+
+
+def _rate_text(expr):
+    """``2 q̇_1 q̇_2`` style text for a product of printed rates and accelerations."""
+    parts = []
+    for factor in sp.Mul.make_args(expr):
+        if factor.is_Number:
+            parts.insert(0, sp.sstr(factor))
+            continue
+        base, exp = factor.as_base_exp()
+        dot = "q̈" if base.name.startswith(r"\ddot") else "q̇"
+        parts.append(f"{dot}_{base.name[-2]}" + ("²" if exp == 2 else ""))
+    return " ".join(parts)
+
+
+def _term_text(term):
+    sym = next(x for x in term.free_symbols if x.name.startswith(("D_", "h_")))
+    return f"{sym.name[0]}_{''.join(map(str, _digits(sym)))} {_rate_text(term / sym)}"
+
+
+def _dropped_terms(printed, difference, pos, locked):
+    """Printed terms that vanish — a locked joint's rate or an identically zero coefficient.
+
+    Each is matched with the derived term it most likely stands for, if derived − printed has one:
+    the same rates with another coefficient (zero coefficient), or the locked joint's index
+    replaced by a moving joint's throughout (locked joint). Returns (details, printed as read).
+    """
+    left = set(sp.Add.make_args(difference))
+    details, read = [], printed
+    locked_joints = [j for j, p in pos.items() if p is None]
+    for term in sorted(sp.Add.make_args(sp.expand(printed)), key=sp.default_sort_key):
+        syms = [x for x in term.free_symbols if x.name.startswith(("D_", "h_"))]
+        if not syms or _canonical(syms[0], pos, locked) != 0:
+            continue
+        sym = syms[0]
+        kind, digits, rates = sym.name[0], _digits(sym), term / sym
+        name = f"{kind}_{''.join(map(str, digits))}"
+        meant = None
+        here = [j for j in locked_joints if j in digits]
+        if here:
+            j = here[0]
+            for other in sorted(x for x, p in pos.items() if p is not None):
+                swap = {qd(j): qd(other), qdd(j): qdd(other)}
+                candidate = _coefficient(kind, [other if d == j else d for d in digits]) * rates.xreplace(swap)
+                canon = candidate.xreplace({x: _canonical(x, pos, locked) for x in candidate.free_symbols
+                                            if x.name.startswith(("D_", "h_"))})
+                if canon in left:
+                    meant, found = candidate, canon
+                    break
+            dot = "q̈" if kind == "D" else "q̇"
+            what = f"printed {_term_text(term)}: joint {j} is locked ({dot}_{j} = 0)"
+        else:
+            for found in sorted(left, key=sp.default_sort_key):
+                others = [x for x in found.free_symbols if x.name.startswith(("D_", "h_"))]
+                if len(others) == 1 and sp.expand(found / others[0] - rates) == 0:
+                    meant = found
+                    break
+            what = f"printed {name} ≡ 0 (zero coefficient)"
+        if meant is None:
+            details.append(what + " — the term vanishes")
+            continue
+        left.discard(found)
+        details.append(f"{what} — {_term_text(meant) if here else _term_text(meant).split()[0]} meant")
+        read = read - term + meant
+    return details, read
+
+
+def _locked_difference(derived, printed, pos, locked):
+    """derived − printed, with the printed symbols canonical and the locked joint's rates zero."""
+    canon = {sym: _canonical(sym, pos, locked) for sym in printed.free_symbols if sym.name.startswith(("D_", "h_"))}
+    canon.update({x(j): 0 for j, p in pos.items() if p is None for x in (qd, qdd)})
+    return sp.expand(derived - printed.xreplace(canon))
 
 
 def _velocity_verdicts():
@@ -402,12 +514,13 @@ def _velocity_verdicts():
                 if locked.D[p_i - 1, k - 1] != 0:
                     derived += D(*sorted((i, label[k]))) * qdd(label[k])
             derived += C(i)
-        canon = {sym: _canonical(sym, pos, locked) for sym in printed.free_symbols
-                 if sym.name.startswith(("D_", "h_"))}
-        canon.update({x(j): 0 for j, p in pos.items() if p is None for x in (qd, qdd)})
-        difference = sp.expand(derived - printed.xreplace(canon))
+        difference = _locked_difference(derived, printed, pos, locked)
+        dropped, read = _dropped_terms(printed, difference, pos, locked)
+        details = [*dropped, *_term_details(difference)]
+        if difference != 0 and read != printed and _locked_difference(derived, read, pos, locked) == 0:
+            details.append("read so, it equals the derivation (checked)")
         reading = "positions: 1, 2, 3 = joints 1, 3, 4" if numbering == "positions" else "joints 1, 3, 4"
-        out.append(Verdict(eq, name, difference == 0, difference, reading, _term_details(difference)))
+        out.append(Verdict(eq, name, difference == 0, difference, reading, tuple(details)))
     return out
 
 
@@ -431,12 +544,19 @@ def _expansion_verdicts():
 
 
 def _eq2_verdict():
-    """Eq 2's kinetic part against ½ q̇ᵀ D q̇, built from the per-link trace terms."""
+    """Eq 2's kinetic part against ½ q̇ᵀ D q̇, built from the per-link trace terms.
+
+    The printed upper limit ``l`` of k is read both as i and as n: the two sums are asserted equal
+    (link i's U_ik is zero for k > i), so ``l`` is reported as undefined but harmless, not as a
+    difference. The ½ and the rates (q̇_i where q̇_j belongs) are the misprints.
+    """
     full, _ = derived_models()
     n = full.n
     qdot = full.qd
 
     def energy(factor, rates, k_upper):
+        if k_upper not in ("i", "n"):
+            raise ValueError(f"eq 2: read the upper limit of k as 'i' or 'n', not {k_upper!r}")
         total = sp.Integer(0)
         for i in range(1, n + 1):
             for j in range(1, i + 1):
@@ -448,11 +568,15 @@ def _eq2_verdict():
     derived = sp.expand(sum(full.D[a, b] * qdot[a] * qdot[b] for a in range(n) for b in range(n)) / 2)
     corrected = sp.expand(energy(**EQ2_DERIVED))
     assert sp.expand(corrected - derived) == 0, "eq 2 corrected must equal ½ q̇ᵀ D q̇"
-    printed_equal = _vanishes(energy(**EQ2_PRINTED) - derived)
+    printed = {}
+    for reading in ("i", "n"):
+        printed[reading] = sp.expand(energy(EQ2_PRINTED["factor"], EQ2_PRINTED["rates"], reading))
+    assert sp.expand(printed["i"] - printed["n"]) == 0, "eq 2: k up to i and k up to n must give the same sum"
+    assert sp.expand(energy(EQ2_DERIVED["factor"], EQ2_DERIVED["rates"], "n") - derived) == 0
+    printed_equal = _vanishes(printed["n"] - derived)
     details = []
-    for key in ("factor", "rates", "k_upper"):
+    for key, what in (("factor", "factor"), ("rates", "rates")):
         if EQ2_PRINTED[key] != EQ2_DERIVED[key]:
-            what = {"factor": "factor", "rates": "rates", "k_upper": "upper limit of k"}[key]
             details.append(f"{what}: printed {EQ2_PRINTED[key]}, derived {EQ2_DERIVED[key]}")
     # the potential part: Σ m_i G T_i r̄_i = −V, checked numerically with ledlib's forward kinematics
     robot, qs = _numeric_model(False)
@@ -465,7 +589,10 @@ def _eq2_verdict():
         details.append("potential part differs")
     if details:
         details.append("with these corrections it equals ½ q̇ᵀ D q̇ (asserted)")
-    return Verdict("2", "L", not details and printed_equal, None, "sum over k up to l read as up to n", tuple(details))
+    details.append("upper limit l of k is defined nowhere, but harmless: read as i or as n the sum is the "
+                   "same, U_ik = 0 for k > i (asserted)")
+    return Verdict("2", "L", not details[:-1] and printed_equal, None,
+                   "k up to l read as up to i or up to n (the same sum)", tuple(details))
 
 
 @functools.cache
@@ -503,7 +630,8 @@ def verdicts():
     out += _trace_verdicts("19–20", EQ19_20, 3, locked=True)
     for eq, (name, (i, k), printed) in EQ21_26.items():
         reading = "positions; c_2 = cos q2⁰, c_3 = cos(q2⁰+q3)" if eq == "21" else "positions"
-        out.append(_closed(eq, name, printed, locked.D[i - 1, k - 1], reading))
+        corrections = EQ21_CORRECTIONS if eq == "21" else ()
+        out.append(_closed(eq, name, printed, locked.D[i - 1, k - 1], reading, corrections=corrections))
     out += _velocity_verdicts()
     rod_J = sp.Matrix(pseudo_inertia(_m, *rod(_m, _l)))
     out.append(_matrix("33", "J_i (rod)", EQ33, rod_J, "rod along −x_i from frame i's origin"))

@@ -522,9 +522,17 @@ class NumericClosedForm:
     """Vectorised numpy evaluation of a :class:`ClosedForm` (built by :meth:`ClosedForm.numeric`).
 
     Every method takes joint arrays of shape (n,) or (N, n) — rad, rad/s, rad/s² (m, m/s, m/s²
-    for prismatic joints), columns in the order of ``cf.q`` — and the parameters as keyword
-    arguments named like their symbols (``m1=4.0, l2=0.4, g=9.81``), floats or arrays that
-    broadcast over N. The code is generated once per method, on first use.
+    for prismatic joints), columns in the order of ``cf.q``; q, q̇ and q̈ must have the same
+    shape — and the parameters as keyword arguments named like their symbols (``m1=4.0,
+    l2=0.4, g=9.81``; kg, m, m/s², rad). The code is generated once per method, on first use.
+
+    Samples. Each parameter is a number (or shape (1,)): one value for every sample; or an
+    array of shape (N,): one value per sample. With joint arrays (N, n) the N must match; with
+    joint arrays (n,) the parameter arrays set N (they must agree), the one configuration is
+    used for every sample and the result has N rows — a sweep over a parameter at one
+    configuration (as in numpy, any array parameter, even of shape (1,), gives a result with
+    sample rows). Any other shape raises :class:`~ledlib.errors.LedlibError` naming the
+    parameter, its shape and the allowed shapes.
 
     Attributes
     ----------
@@ -544,6 +552,11 @@ class NumericClosedForm:
     >>> values = dict(l1=0.5, l2=0.4, l3=0.35, l4=0.15, m1=5.0, m2=4.0, m3=3.0, m4=1.5)
     >>> f.inverse_dynamics(np.zeros((5, 4)), np.zeros((5, 4)), np.zeros((5, 4)), **values).shape
     (5, 4)
+
+    A sweep of the last link's mass (kg) at one configuration: one row per value.
+
+    >>> f.inertia_matrix(np.zeros(4), **(values | {"m4": np.array([1.0, 2.0, 3.0])}))[:, 3, 3].round(4).tolist()
+    [0.0075, 0.015, 0.0225]
     """
 
     def __init__(self, cf):
@@ -591,40 +604,72 @@ class NumericClosedForm:
             raise LedlibError(f"mismatched shapes: {given}; all must be (n,) or the same (N, n)")
         return out
 
-    def _parameters(self, kind, needed, values):
+    def _parameters(self, kind, needed, values, batch):
+        """The needed parameter values as float arrays of shape () or (N,), and the sample shape.
+
+        ``batch`` is the joint arrays' sample shape: () for q (n,), (N,) for q (N, n). A parameter
+        may be a number, shape (1,) (one value for every sample) or shape (N,) (one per sample);
+        with q (n,), array parameters set N themselves and must agree on it.
+        """
         missing = [p for p in needed if p not in values]
         unknown = sorted(set(values) - set(self.parameters))
         if missing or unknown:
             raise LedlibError(f"{kind}: parameters missing {missing}, unknown {unknown}; this model takes "
                               f"{list(self.parameters)}")
-        out = []
-        for p in needed:
+        arrays = {}
+        for p in values:
             try:
-                out.append(np.asarray(values[p], dtype=float))
+                arrays[p] = np.asarray(values[p], dtype=float)
             except (TypeError, ValueError):
                 raise LedlibError(f"{kind}: parameter {p}={values[p]!r} is not a number") from None
-        return out
+        if batch:
+            N, source = batch[0], f"q has {batch[0]} samples"
+        else:
+            lengths = {p: a.shape[0] for p, a in arrays.items() if a.ndim == 1 and a.shape[0] != 1}
+            N = max(lengths.values(), default=1)
+            first = min((p for p, n in lengths.items() if n == N), default=None)
+            source = (f"parameter {first} has {N} values, q of shape ({self.n},) is used for each" if first
+                      else f"q of shape ({self.n},) is one configuration")
+        for p, a in arrays.items():
+            if a.shape not in ((), (1,), (N,)):
+                per_sample = f" or ({N},) (one per sample: {source})" if N != 1 else f" ({source})"
+                raise LedlibError(f"{kind}: parameter {p} has shape {a.shape}; allowed: () or (1,) (one value "
+                                  f"for all samples){per_sample}")
+        # numpy's rule: any parameter of shape (N,) or (1,) makes the result (N, ...), also for q (n,)
+        shape = batch or ((N,) if any(a.ndim == 1 for a in arrays.values()) else ())
+        return [arrays[p].reshape(()) if arrays[p].shape == (1,) else arrays[p] for p in needed], shape
 
     def _evaluate(self, kind, arrays, names, values, width):
         arrays = self._arrays(arrays, names)
         function, needed = self._function(kind)
-        params = self._parameters(kind, needed, values)
-        batch = arrays[0].shape[:-1]
-        shape = np.broadcast_shapes(batch, *(p.shape for p in params))
+        params, shape = self._parameters(kind, needed, values, arrays[0].shape[:-1])
         out = np.empty((*shape, width))
-        N = shape[0] if shape else 1
-        blockable = shape and all(p.ndim == 0 or p.shape == shape for p in params) and batch == shape
-        step = BLOCK if blockable else max(N, 1)
-        for start in range(0, N, step) if shape else [None]:
-            part = slice(start, start + step) if start is not None else ...
-            a = [x[part] for x in arrays]
-            p = [v[part] if v.ndim else v for v in params] if start is not None else params
-            for k, column in enumerate(function(*a, p)):
-                out[part][..., k] = column
+        if not shape:
+            for k, column in enumerate(function(*arrays, params)):
+                out[k] = column
+            return out
+        arrays = [np.broadcast_to(x, (*shape, self.n)) for x in arrays]  # q (n,): the same q for every sample
+        for start in range(0, shape[0], BLOCK):
+            part = slice(start, start + BLOCK)
+            p = [v[part] if v.ndim else v for v in params]
+            for k, column in enumerate(function(*(x[part] for x in arrays), p)):
+                out[part, k] = column
         return out
 
     def inverse_dynamics(self, q, qd, qdd, **parameters):
         """T = D q̈ + h + C, paper eq 4: (n,) or (N, n), N·m (N for prismatic joints).
+
+        Parameters
+        ----------
+        q, qd, qdd : array_like, (n,) or (N, n)
+            Joint values, rates and accelerations, rad, rad/s, rad/s²; all the same shape.
+        **parameters : float or array_like, () or (N,)
+            The model's parameters by symbol name (see the class docstring for samples).
+
+        Returns
+        -------
+        numpy.ndarray, (n,) or (N, n)
+            (N, n) also for q (n,) with parameter arrays of N values.
 
         Examples
         --------
@@ -639,6 +684,8 @@ class NumericClosedForm:
 
     def inertia_matrix(self, q, **parameters):
         """D(q), paper eqs 4 and 15: (n, n) or (N, n, n), kg·m² (revolute).
+
+        (N, n, n) also for q (n,) with parameter arrays of N values (class docstring).
 
         Examples
         --------
@@ -658,6 +705,8 @@ class NumericClosedForm:
     def velocity_terms(self, q, qd, **parameters):
         """h(q, q̇), paper eq 3 (Coriolis and centrifugal): (n,) or (N, n), N·m.
 
+        (N, n) also for q (n,) with parameter arrays of N values (class docstring).
+
         Examples
         --------
         >>> from ledlib import paper_arm
@@ -670,6 +719,8 @@ class NumericClosedForm:
     def gravity_terms(self, q, **parameters):
         """C(q), paper eqs 11–14 — the **gravity** vector: (n,) or (N, n), N·m.
 
+        (N, n) also for q (n,) with parameter arrays of N values (class docstring).
+
         Examples
         --------
         >>> from ledlib import paper_arm
@@ -677,6 +728,9 @@ class NumericClosedForm:
         >>> f = closed_form(paper_arm(masses=m, lengths=l, gravity=sp.Symbol("g"))).numeric()
         >>> float(f.gravity_terms(np.zeros(4), m2=2.0, m3=0.0, m4=0.0, l2=1.0, l3=1.0, l4=1.0, g=9.81)[1])
         9.81
+        >>> f.gravity_terms(np.zeros(4), m2=2.0, m3=0.0, m4=np.array([1.0, 2.0]), l2=1.0, l3=1.0, l4=1.0,
+        ...                 g=9.81)[:, 3].round(3).tolist()   # N·m at joint 4, for m4 = 1 and 2 kg
+        [4.905, 9.81]
         """
         return self._evaluate("gravity_terms", (q,), ("q",), parameters, self.n)
 

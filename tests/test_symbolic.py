@@ -1,5 +1,7 @@
 """Closed-form coefficients (ledlib.symbolic) against the numeric L-E and N-E, and the paper."""
 
+import re
+
 import numpy as np
 import pytest
 import sympy as sp
@@ -205,3 +207,199 @@ def test_paper_equation_verdicts():
     assert found["9", "T_4"].details[0] == "left-hand side printed T_3, the row is T_4"
     for eq in ("22", "23", "24", "25", "26", "28", "29", "30"):
         assert all(v.equal for key, v in found.items() if key[0] == eq)
+
+
+# -- numeric(): samples and parameter shapes -----------------------------------------------------
+def _per_sample_robot(masses, lengths, g, s):
+    return paper_arm(masses=masses[s], lengths=lengths[s], gravity=g[s])
+
+
+def test_per_sample_parameters_over_more_than_a_block_match_numeric_robots(full):
+    from ledlib.symbolic import BLOCK
+
+    rng = np.random.default_rng(21)
+    N = BLOCK + 57
+    masses, lengths, g = rng.uniform(0.5, 6.0, (N, 4)), rng.uniform(0.1, 0.8, (N, 4)), rng.uniform(1.0, 20.0, N)
+    values = {f"m{i}": masses[:, i - 1] for i in range(1, 5)} | {f"l{i}": lengths[:, i - 1] for i in range(1, 5)}
+    values["g"] = g
+    q, qd, qdd = (rng.uniform(-np.pi, np.pi, (N, 4)) for _ in range(3))
+    f = full.numeric()
+    tau = f.inverse_dynamics(q, qd, qdd, **values)
+    D, C = f.inertia_matrix(q, **values), f.gravity_terms(q, **values)
+    assert tau.shape == (N, 4) and D.shape == (N, 4, 4)
+    for s in [0, 1, BLOCK - 1, BLOCK, BLOCK + 1, N - 1, *rng.integers(0, N, 4)]:
+        robot = _per_sample_robot(masses, lengths, g, s)
+        assert _rel(tau[s], robot.inverse_dynamics(q[s], qd[s], qdd[s])) < 1e-10
+        assert _rel(tau[s], robot.inverse_dynamics(q[s], qd[s], qdd[s], method="newton-euler")) < 1e-10
+        assert _rel(D[s], robot.inertia_matrix(q[s])) < 1e-10
+        assert _rel(C[s], robot.gravity_terms(q[s])) < 1e-10
+
+
+def test_one_configuration_with_parameter_arrays_is_a_sweep():
+    f = paper_arm_numeric()
+    base = dict(g=9.81, l2=0.4, l3=0.35, l4=0.15, m2=4.0, m3=3.0)
+    C = f.gravity_terms(np.zeros(4), **base, m4=np.array([1.0, 2.0]))  # raised IndexError before
+    assert C.shape == (2, 4)
+    for row, m4 in zip(C, (1.0, 2.0), strict=True):
+        robot = paper_arm(masses=(1.0, 4.0, 3.0, m4), lengths=(0.5, 0.4, 0.35, 0.15), gravity=9.81)
+        assert _rel(row, robot.gravity_terms(np.zeros(4))) < 1e-12
+    rng = np.random.default_rng(8)
+    K = 5
+    masses, lengths, g = rng.uniform(0.5, 6.0, (K, 4)), rng.uniform(0.1, 0.8, (K, 4)), rng.uniform(1.0, 20.0, K)
+    values = {f"m{i}": masses[:, i - 1] for i in range(1, 5)} | {f"l{i}": lengths[:, i - 1] for i in range(1, 5)}
+    q, qd, qdd = (rng.uniform(-np.pi, np.pi, 4) for _ in range(3))
+    tau = f.inverse_dynamics(q, qd, qdd, **values, g=g)
+    D = f.inertia_matrix(q, **values, g=g)
+    h = f.velocity_terms(q, qd, **values, g=g)
+    assert tau.shape == (K, 4) and D.shape == (K, 4, 4) and h.shape == (K, 4)
+    for s in range(K):
+        robot = _per_sample_robot(masses, lengths, g, s)
+        assert _rel(tau[s], robot.inverse_dynamics(q, qd, qdd, method="newton-euler")) < 1e-10
+        assert _rel(D[s], robot.inertia_matrix(q)) < 1e-10
+        assert _rel(h[s], robot.velocity_terms(q, qd)) < 1e-10
+    with pytest.raises(LedlibError, match=r"parameter m3 has shape \(3,\).*\(5,\)"):
+        f.gravity_terms(np.zeros(4), **(base | {"m3": np.ones(3)}), m4=np.ones(5))
+
+
+@pytest.mark.parametrize("shape", [(6, 1), (5,), (7,), (6, 4), (1, 6)])
+def test_parameter_shapes_other_than_scalar_one_or_per_sample_are_rejected(shape):
+    f = paper_arm_numeric()
+    values = dict(g=9.81, l2=0.4, l3=0.35, l4=0.15, m2=4.0, m3=3.0, m4=1.5)
+    q = np.zeros((6, 4))
+    pattern = rf"inverse_dynamics: parameter m4 has shape {re.escape(str(shape))}; allowed: \(\) or \(1,\).*\(6,\)"
+    with pytest.raises(LedlibError, match=pattern):
+        f.inverse_dynamics(q, q, q, **(values | {"m4": np.ones(shape)}))
+
+
+def test_scalar_and_length_one_parameters_are_one_value_for_every_sample():
+    f = paper_arm_numeric()
+    values = dict(g=9.81, l2=0.4, l3=0.35, l4=0.15, m2=4.0, m3=3.0, m4=1.5)
+    q = np.random.default_rng(2).uniform(-1, 1, (6, 4))
+    robot = paper_arm(masses=(1.0, 4.0, 3.0, 1.5), lengths=(0.5, 0.4, 0.35, 0.15), gravity=9.81)
+    expected = robot.gravity_terms(q)
+    for m4 in (1.5, np.array(1.5), np.array([1.5]), np.full(6, 1.5)):
+        assert _rel(f.gravity_terms(q, **(values | {"m4": m4})), expected) < 1e-12
+    assert f.gravity_terms(q[0], **values).shape == (4,)
+
+
+def test_numeric_input_errors_are_ledlib_errors():
+    f = paper_arm_numeric()
+    values = dict(g=9.81, l2=0.4, l3=0.35, l4=0.15, m2=4.0, m3=3.0, m4=1.5)
+    z = np.zeros(4)
+    with pytest.raises(LedlibError, match=r"unknown \['mass'\]"):
+        f.gravity_terms(z, **values, mass=2.0)
+    with pytest.raises(LedlibError, match=r"missing \['m4'\]"):
+        f.gravity_terms(z, **{k: v for k, v in values.items() if k != "m4"})
+    with pytest.raises(LedlibError, match=r"mismatched shapes: q \(2, 4\), qd \(4,\), qdd \(4,\)"):
+        f.inverse_dynamics(np.zeros((2, 4)), z, z, **values)
+    with pytest.raises(LedlibError, match=r"mismatched shapes: q \(3, 4\), qd \(3, 4\), qdd \(2, 4\)"):
+        f.inverse_dynamics(np.zeros((3, 4)), np.zeros((3, 4)), np.zeros((2, 4)), **values)
+    with pytest.raises(LedlibError, match=r"qd has shape \(3,\)"):
+        f.velocity_terms(z, np.zeros(3), **values)
+    with pytest.raises(LedlibError, match="q is not an array of numbers"):
+        f.gravity_terms(["a"] * 4, **values)
+    with pytest.raises(LedlibError, match="parameter g='x' is not a number"):
+        f.gravity_terms(z, **(values | {"g": "x"}))
+
+
+def test_locked_numeric_model_matches_newton_euler(locked):
+    robot = paper_arm().lock(2, at=0.3)
+    f = closed_form(robot).numeric()
+    rng = np.random.default_rng(13)
+    q, qd, qdd = (rng.uniform(-2, 2, (10, 3)) for _ in range(3))
+    assert _rel(f.inverse_dynamics(q, qd, qdd), robot.inverse_dynamics(q, qd, qdd, method="newton-euler")) < 1e-10
+    # the symbolic locked model with one lock angle q2_0 (rad) and one set of parameters per sample
+    masses, lengths, g = rng.uniform(0.5, 6.0, (10, 4)), rng.uniform(0.1, 0.8, (10, 4)), rng.uniform(1.0, 20.0, 10)
+    lock = rng.uniform(-1.5, 1.5, 10)
+    values = {f"m{i}": masses[:, i - 1] for i in range(1, 5)} | {f"l{i}": lengths[:, i - 1] for i in range(1, 5)}
+    tau = locked.numeric().inverse_dynamics(q, qd, qdd, **values, g=g, q2_0=lock)
+    for s in range(10):
+        robot = _per_sample_robot(masses, lengths, g, s).lock(2, at=lock[s])
+        assert _rel(tau[s], robot.inverse_dynamics(q[s], qd[s], qdd[s], method="newton-euler")) < 1e-10
+
+
+# -- the paper's printed equations: details the notebook cites -----------------------------------
+@pytest.fixture(scope="module")
+def found():
+    from ledlib.paper_equations import verdicts
+
+    return {(v.eq, v.name): v for v in verdicts()}
+
+
+def test_eq2_upper_limit_l_is_harmless_not_a_difference(found):
+    details = found["2", "L"].details
+    assert not any("upper limit of k: printed l" in d for d in details)
+    assert details[:2] == ("factor: printed 1, derived 1/2", "rates: printed i k, derived j k")
+    assert any(d.startswith("upper limit l of k is defined nowhere, but harmless") for d in details)
+    # independently, with ledlib's numeric U and J: k up to i and k up to n give the same sum
+    robot = paper_arm(masses=(5.0, 4.0, 3.0, 1.5), lengths=(0.5, 0.4, 0.35, 0.15))
+    rng = np.random.default_rng(5)
+    q, qdot = rng.uniform(-np.pi, np.pi, 4), rng.uniform(-2, 2, 4)
+    U, J = robot.u_matrices(q), robot.chain().J
+
+    def printed(upper):
+        return sum(np.trace(U[i - 1, j - 1] @ J[i - 1] @ U[i - 1, k - 1].T) * qdot[i - 1] * qdot[k - 1]
+                   for i in range(1, 5) for j in range(1, i + 1) for k in range(1, upper(i) + 1))
+
+    assert printed(lambda i: i) == pytest.approx(printed(lambda i: 4), rel=1e-14)
+    assert printed(lambda i: i) != pytest.approx(0.5 * qdot @ robot.inertia_matrix(q) @ qdot)
+
+
+def test_eq27_and_eq32_name_the_coefficient_that_is_meant(found):
+    d27, d32 = found["27", "h_1^*"].details, found["32", "T_4^*"].details
+    assert "printed h_122 ≡ 0 (zero coefficient) — h_112 meant" in d27
+    assert "printed h_133 ≡ 0 (zero coefficient) — h_113 meant" in d27
+    assert "read so, it equals the derivation (checked)" in d27
+    assert "printed D_42 q̈_2: joint 2 is locked (q̈_2 = 0) — D_43 q̈_3 meant" in d32
+    assert "printed h_422 q̇_2²: joint 2 is locked (q̇_2 = 0) — h_433 q̇_3² meant" in d32
+    assert "read so, it equals the derivation (checked)" in d32
+    assert "read so, it equals the derivation (checked)" not in found["31", "T_3^*"].details
+    # independently: the numeric trace formulas of the locked arm (positions 1, 2, 3 = joints 1, 3, 4)
+    robot = paper_arm().lock(2, at=0.3)
+    q = np.random.default_rng(6).uniform(-np.pi, np.pi, 3)
+    H, Dn = robot.christoffel(q), robot.inertia_matrix(q)
+    assert H[0, 1, 1] == pytest.approx(0, abs=1e-12) and H[0, 2, 2] == pytest.approx(0, abs=1e-12)  # h_122, h_133
+    assert abs(H[0, 0, 1]) > 1e-3 and abs(H[0, 0, 2]) > 1e-3                                      # h_112, h_113
+    assert abs(Dn[2, 1]) > 1e-3 and abs(H[2, 1, 1]) > 1e-3                                          # D_43, h_433
+
+
+def test_eq21_five_corrections_give_the_squared_reaches(found):
+    from ledlib.paper_equations import EQ21_26, EQ21_CORRECTIONS
+
+    details = found["21", "D_11^*"].details
+    assert sum(d.startswith(("printed ", "term ")) for d in details) == 5
+    assert "these 5 corrections account for derived − printed exactly (checked)" in details
+    c2, c3, c34 = sp.symbols("c_{2} c_{3} c_{34}")
+    l2, l3, l4 = LENGTHS[1:]
+    m2, m3, m4 = MASSES[1:]
+    reaches = (m2 * l2**2 * c2**2 / 3 + m3 * (l2 * c2 + l3 * c3 / 2) ** 2 + m3 * l3**2 * c3**2 / 12
+               + m4 * (l2 * c2 + l3 * c3 + l4 * c34 / 2) ** 2 + m4 * l4**2 * c34**2 / 12)
+    printed = EQ21_26["21"][2]
+    assert sp.expand(printed + sum(d - p for p, d in EQ21_CORRECTIONS) - reaches) == 0
+
+
+def test_eq16_value_is_right_because_joint_1_is_vertical(found):
+    assert "its value is still right: G U_j1 = 0 for every link j (joint 1 is vertical; checked)" in \
+        found["16", "C_1^*"].details
+    robot = paper_arm().lock(2, at=0.3)
+    U = robot.u_matrices(np.random.default_rng(9).uniform(-np.pi, np.pi, 3))
+    G = np.append(robot.gravity, 0.0)
+    assert all(np.allclose(G @ U[j, 0], 0.0, atol=1e-12) for j in range(3))
+
+
+def test_eq15_table_is_the_printed_one_and_the_positions_reading_lists_eq27():
+    import ast
+    import inspect
+
+    import ledlib.paper_equations as pe
+
+    tree = ast.parse(inspect.getsource(pe))
+    writes = [node for node in ast.walk(tree) if isinstance(node, ast.Assign)
+              for t in node.targets if isinstance(t, ast.Subscript) and getattr(t.value, "id", "") == "EQ15"]
+    assert writes == []  # no patch after the literal
+    assert pe.EQ15[(3, 3)] == [(3, 3, 3), (4, 3, 3)]   # D33 = Tr(U33 J3 U33ᵀ) + Tr(U43 J4 U43ᵀ)
+    assert pe.EQ15[(3, 4)] == [(4, 4, 3)]              # D34 = Tr(U44 J4 U43ᵀ)
+    doc = pe.__doc__
+    positions = doc[doc.index("* **positions**"):doc.index("* **joints**")]
+    assert "Eqs 19–27 and\n  30" in positions
+    assert {eq for eq, v in pe.EQ27_32.items() if v[1] == "positions"} == {"27", "30"}
