@@ -14,11 +14,19 @@ Three parts (STYLE.md point 7):
 from matplotlib.figure import Figure
 
 from . import case_plots
-from .cases import CASE_TITLES, min_clearance, paper_case, torque_stats
+from .cases import CASE_TITLES, min_clearance, paper_case, tool_peaks, torque_stats
 from .data import read_toml
 from .errors import LedlibError
 from .paper import PAPER_ARM_FILE
 from .widgets import Panel, slider
+from .workcell import CASES
+
+
+def _check_case(case):
+    case = str(case)
+    if case not in CASES:
+        raise LedlibError(f"case_widgets: unknown case {case!r}: choose from {', '.join(CASES)}")
+    return case
 
 
 def case_response(case, m1, m2, m3, m4, l1, l2, l3, l4, payload_kg=0.0, move_time_s=None):
@@ -34,7 +42,8 @@ def case_response(case, m1, m2, m3, m4, l1, l2, l3, l4, payload_kg=0.0, move_tim
     payload_kg : float
         Point mass at the tool, kg.
     move_time_s : float, optional
-        Duration of the case-specific part (7 … 9), s; the workcell's time law if None.
+        Duration of the case-specific part (7 … 9), s; the workcell's time law if None. A
+        what-if: the tool limits it breaks are in ``"tool"["warnings"]`` and the text.
 
     Returns
     -------
@@ -43,7 +52,14 @@ def case_response(case, m1, m2, m3, m4, l1, l2, l3, l4, payload_kg=0.0, move_tim
         reach after a length change). Otherwise also ``"t"`` (N,) s, ``"T"``, ``"inertial"``,
         ``"h"``, ``"C"`` (N, 4) N·m, ``"spans"`` (locked spans, s), ``"via"`` (times, names),
         ``"stats"`` (:func:`ledlib.cases.torque_stats` of the whole route), ``"clearance"``
-        (:func:`ledlib.cases.min_clearance`), ``"title"``.
+        (:func:`ledlib.cases.min_clearance`), ``"tool"`` (:func:`ledlib.cases.tool_peaks`),
+        ``"title"``.
+
+    Raises
+    ------
+    LedlibError
+        ``case`` is not one of ``"1"``, ``"2"``, ``"direct"`` (a programming error, not a
+        slider value, so it is raised rather than returned).
 
     Examples
     --------
@@ -53,21 +69,31 @@ def case_response(case, m1, m2, m3, m4, l1, l2, l3, l4, payload_kg=0.0, move_tim
     >>> error = case_response("1", 8, 5, 3, 1.5, 0.4, 0.2, 0.2, 0.15)["error"]  # a shorter arm
     >>> "point '1'" in error, "too far" in error
     (True, True)
+    >>> case_response("2", 8, 5, 3, 1.5, 0.4, 0.4, 0.35, 0.15, move_time_s=1.0)["tool"]["warnings"][0][:40]
+    'peak tool speed 1.706 m/s at t = 4.21 s '
+    >>> case_response("3", 8, 5, 3, 1.5, 0.4, 0.4, 0.35, 0.15)
+    Traceback (most recent call last):
+    ...
+    ledlib.errors.LedlibError: case_widgets: unknown case '3': choose from 1, 2, direct
     """
+    case = _check_case(case)
     try:
         table = paper_case(case, masses=(m1, m2, m3, m4), lengths=(l1, l2, l3, l4), payload=payload_kg,
                            move_time_s=move_time_s)
     except LedlibError as err:
-        return {"error": str(err), "title": CASE_TITLES[str(case)]}
+        return {"error": str(err), "title": CASE_TITLES[case]}
     spans = [(float(table.t[table.locked][0]), float(table.t[table.locked][-1]))] if table.locked.any() else []
     return {"error": None, "title": CASE_TITLES[table.case], "t": table.t, "T": table.T,
             "inertial": table.inertial, "h": table.h, "C": table.C, "spans": spans,
             "via": (table.starts, table.route), "stats": torque_stats(table),
-            "clearance": min_clearance(table)}
+            "clearance": min_clearance(table), "tool": tool_peaks(table)}
 
 
 def render_response(response):
     """Summary text and one figure (T and its parts per joint) of a :func:`case_response`.
+
+    The text gives the duration, peak torques, minimum clearance and the peak tool speed and
+    acceleration, with a ``WARNING:`` for every workcell tool limit the move time breaks.
 
     Returns
     -------
@@ -83,10 +109,12 @@ def render_response(response):
     """
     if response["error"]:
         return f"{response['title']}: cannot build the route: {response['error']}", []
-    stats, where = response["stats"], response["clearance"]
+    stats, where, tool = response["stats"], response["clearance"], response["tool"]
     text = (f"{response['title']}: duration {stats['duration_s']:.2f} s; peak |T| "
             + ", ".join(f"T{j + 1} {p:.1f}" for j, p in enumerate(stats["peak_Nm"]))
-            + f" N·m; minimum clearance {where['clearance_m'] * 1000:.0f} mm (link {where['link']})")
+            + f" N·m; minimum clearance {where['clearance_m'] * 1000:.0f} mm (link {where['link']}); "
+            f"peak tool speed {tool['speed_m_s']:.2f} m/s, acceleration {tool['acceleration_m_s2']:.2f} m/s²"
+            + "".join(f"\nWARNING: {warning}" for warning in tool["warnings"]))
     fig = Figure(figsize=(13, 3.2), layout="constrained")
     axes = fig.subplots(1, 4)
     case_plots.plot_joint_series(
@@ -108,7 +136,8 @@ def case_torque_panel(case, move_time_s=None):
     ----------
     case : {"1", "2", "direct"}
     move_time_s : float, optional
-        Initial move time (the case-specific part), s; the workcell's time law by default.
+        Initial move time (the case-specific part), s; the workcell's time law by default. The
+        slider can go below what the tool limits allow: the text then says which limit breaks.
 
     Returns
     -------
@@ -124,6 +153,7 @@ def case_torque_panel(case, move_time_s=None):
     >>> bool(panel.result["stats"]["peak_Nm"][1] > 38)
     True
     """
+    case = _check_case(case)
     masses, lengths = _paper_defaults()
     if move_time_s is None:
         table = paper_case(case)
@@ -133,5 +163,5 @@ def case_torque_panel(case, move_time_s=None):
     controls["payload_kg"] = slider("payload", 0.0, 0.0, 5.0, 0.1, "kg")
     controls["move_time_s"] = slider("move time 7..9", float(move_time_s), 1.0, 10.0, 0.05, "s")
     return Panel(controls, compute=lambda **values: case_response(case, **values), render=render_response,
-                 columns=3, title=f"{CASE_TITLES[str(case)]}: change the arm and watch the torques")
+                 columns=3, title=f"{CASE_TITLES[case]}: change the arm and watch the torques")
 

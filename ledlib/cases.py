@@ -14,11 +14,13 @@ working plane with the quintic time law (:mod:`ledlib.trajectory`):
 Each sample carries the full four-joint dynamics ``T = D(q) q̈ + h(q, q̇) + C(q)`` (paper eq 4;
 **C is gravity**, h Coriolis and centrifugal) and the clearance to the obstacle.
 
-Command line: ``python -m ledlib case {1,2,direct} [--robot F] [--workcell F] [--csv PATH]``
-prints a summary; ``--csv`` writes one row per sample (atomically) with the columns
-:data:`CSV_COLUMNS`: t_s (s); q1..q4 (rad); qd1..qd4 (rad/s); qdd1..qdd4 (rad/s²); T1..T4
-(N·m); D11..D44 row-major (kg·m²); h1..h4, C1..C4 (N·m); clearance_m (m, the smallest over
-the links, negative = collision); joint2_locked (1 while joint 2 is locked, else 0).
+Command line: ``python -m ledlib case {1,2,direct} [--robot F] [--workcell F] [--move-time S] [--csv PATH]``
+prints a summary (with the peak tool speed and acceleration against the workcell's limits: a
+``--move-time`` that breaks them is flagged, not refused — it is a what-if); ``--csv`` writes
+one row per sample (atomically, mode 0666 less the umask) with the columns :data:`CSV_COLUMNS`:
+t_s (s); q1..q4 (rad); qd1..qd4 (rad/s); qdd1..qdd4 (rad/s²); T1..T4 (N·m); D11..D44 row-major
+(kg·m²); h1..h4, C1..C4 (N·m); clearance_m (m, the smallest over the links, negative =
+collision); joint2_locked (1 while joint 2 is locked, else 0).
 """
 
 import os
@@ -31,7 +33,7 @@ import numpy as np
 from .errors import LedlibError
 from .ik import solve_locked, solve_oriented, tool_pitch
 from .trajectory import cartesian_path, limited_durations
-from .workcell import CASES, clearance, load_workcell
+from .workcell import CASES, TimeLaw, clearance, load_workcell
 
 DEFAULT_ROBOT = "data/robots/paper_arm.toml"
 DEFAULT_WORKCELL = "data/workcell.toml"
@@ -52,8 +54,8 @@ class CaseTable:
         ``"1"``, ``"2"`` or ``"direct"``.
     t : (N,)
         s.
-    p, pd : (N, 3)
-        Tool point, m, and its velocity, m/s (base frame).
+    p, pd, pdd : (N, 3)
+        Tool point, m, its velocity, m/s, and acceleration, m/s² (base frame).
     q, qd, qdd : (N, 4)
         rad, rad/s, rad/s².
     T : (N, 4)
@@ -76,6 +78,8 @@ class CaseTable:
         All named points of the workcell, m.
     case_span : tuple of (float, float)
         Start and end of the case-specific part (arrival at 7, arrival at 9), s.
+    time_law : ledlib.workcell.TimeLaw
+        The workcell's tool limits (:func:`tool_peaks` checks the route against them).
 
     Examples
     --------
@@ -88,6 +92,7 @@ class CaseTable:
     t: np.ndarray
     p: np.ndarray
     pd: np.ndarray
+    pdd: np.ndarray
     q: np.ndarray
     qd: np.ndarray
     qdd: np.ndarray
@@ -102,6 +107,7 @@ class CaseTable:
     starts: np.ndarray
     points: dict
     case_span: tuple
+    time_law: TimeLaw
 
     @property
     def clearance(self):
@@ -173,7 +179,9 @@ def route_durations(workcell, names, case_part=None, move_time_s=None):
         First and last segment index (inclusive) of the case-specific part.
     move_time_s : float, optional
         If given, the case-specific segments together last this long, split in proportion to
-        their lengths (the same peak tool speed on each); the others keep the time law.
+        their lengths (the same peak tool speed on each); the others keep the time law. This
+        what-if override does **not** respect the tool limits or ``min_segment_s``:
+        :func:`tool_peaks` and :func:`summary` flag what it breaks.
 
     Returns
     -------
@@ -211,17 +219,25 @@ def build_case(case, robot=None, workcell=None, move_time_s=None):
     workcell : Workcell, optional
         ``data/workcell.toml`` by default.
     move_time_s : float, optional
-        Duration of the case-specific part (7 → … → 9), s; from the time law if omitted.
+        Duration of the case-specific part (7 → … → 9), s; from the time law if omitted. Not
+        checked against the tool limits (a what-if): :func:`tool_peaks` reports the excess.
 
     Returns
     -------
     CaseTable
 
+    Notes
+    -----
+    The all-joint IK (tool pitch held) is solved on every sample *not* locked; case II's locked
+    samples (arrival at the lock point to arrival at the release point) are solved by the
+    locked IK only, from the lock posture (the all-joint posture at the lock point). So a route
+    that only the locked arm can follow builds for case II.
+
     Raises
     ------
     LedlibError
-        Unknown case, a route point out of reach (named), or a release posture that does not
-        match the all-joint posture at the release point.
+        Unknown case, a route point or sample out of reach or singular (named), or a release
+        posture that does not match the all-joint posture at the release point.
 
     Examples
     --------
@@ -251,16 +267,22 @@ def build_case(case, robot=None, workcell=None, move_time_s=None):
 
     for name in names:  # name the point itself if a via point is out of reach
         solve_oriented(robot, workcell.points[name], pitch, names=f"{workcell.source}: point {name!r}")
-    q, qd, qdd = solve_oriented(robot, path.x, pitch, path.xd, path.xdd, names=label)
-    locked = np.zeros(len(path.t), dtype=bool)
+    n = len(path.t)
+    locked = np.zeros(n, dtype=bool)
     if case == "2":
         lock_at, release_at = path.starts[first], path.starts[last + 1]
         tol = 0.25 / workcell.time_law.rate_hz
         locked = (path.t >= lock_at - tol) & (path.t <= release_at + tol)
-        q2_locked = float(q[np.argmax(locked), 1])
-        wrist = "down" if q[np.argmax(locked), 3] <= 0 else "up"
-        ql, qdl, qddl = solve_locked(robot, path.x[locked], q2_locked, path.xd[locked], path.xdd[locked],
-                                     wrist=wrist, names=lambda k: label(np.flatnonzero(locked)[k]))
+    q, qd, qdd = np.empty((n, 4)), np.empty((n, 4)), np.empty((n, 4))
+    free = np.flatnonzero(~locked)
+    q[free], qd[free], qdd[free] = solve_oriented(robot, path.x[free], pitch, path.xd[free], path.xdd[free],
+                                                  names=lambda k: label(free[k]))
+    if case == "2":
+        held = np.flatnonzero(locked)
+        q_lock = solve_oriented(robot, workcell.points[names[first]], pitch)[0]  # = the sample at arrival at 7
+        wrist = "down" if q_lock[3] <= 0 else "up"
+        ql, qdl, qddl = solve_locked(robot, path.x[held], float(q_lock[1]), path.xd[held], path.xdd[held],
+                                     wrist=wrist, names=lambda k: label(held[k]))
         release = names[last + 1]
         q_free = solve_oriented(robot, workcell.points[release], pitch)[0]
         if not np.allclose(ql[-1], q_free, atol=1e-6):
@@ -269,16 +291,17 @@ def build_case(case, robot=None, workcell=None, move_time_s=None):
                 f"{np.degrees(ql[-1]).round(2).tolist()} deg, not the all-joint posture "
                 f"{np.degrees(q_free).round(2).tolist()} deg: put the release point at the same distance "
                 f"from the joint-1 axis as the lock point {names[first]!r}")
-        q[locked], qd[locked], qdd[locked] = ql, qdl, qddl
+        q[held], qd[held], qdd[held] = ql, qdl, qddl
     D = robot.inertia_matrix(q)
     h = robot.velocity_terms(q, qd)
     C = robot.gravity_terms(q)
     T = np.einsum("nij,nj->ni", D, qdd) + h + C
     link_clearance = clearance(robot.fkine(q), workcell.link_radii_m, workcell.obstacle)
-    return CaseTable(case=case, t=path.t, p=path.x, pd=path.xd, q=q, qd=qd, qdd=qdd, T=T, D=D, h=h, C=C,
+    return CaseTable(case=case, t=path.t, p=path.x, pd=path.xd, pdd=path.xdd, q=q, qd=qd, qdd=qdd, T=T, D=D, h=h, C=C,
                      link_clearance=link_clearance, locked=locked, segment=path.segment, route=names,
                      starts=path.starts, points=dict(workcell.points),
-                     case_span=(float(path.starts[first]), float(path.starts[last + 1])))
+                     case_span=(float(path.starts[first]), float(path.starts[last + 1])),
+                     time_law=workcell.time_law)
 
 
 def paper_case(case, masses=None, lengths=None, payload=0.0, move_time_s=None, workcell=None):
@@ -292,7 +315,7 @@ def paper_case(case, masses=None, lengths=None, payload=0.0, move_time_s=None, w
     payload : float
         Point mass at the tool, kg.
     move_time_s : float, optional
-        Duration of the case-specific part, s.
+        Duration of the case-specific part, s (a what-if: see :func:`tool_peaks`).
     workcell : Workcell, optional
 
     Returns
@@ -354,16 +377,45 @@ def torque_stats(table, span=None):
             "energy_J": np.trapezoid(np.abs(T * qd), t, axis=0)}
 
 
-def nearest_point(table, k):
-    """The route point nearest (in XY) to the tool at sample k, and its distance, m.
+#: Samples whose clearance is within this of the minimum count as the minimum, m (see :func:`min_clearance`).
+CLEARANCE_TIE_M = 1e-12
 
+
+def nearest_point(table, k):
+    """The point of the current segment nearest (in XY) to the tool at sample k, and its distance, m.
+
+    The candidates are the named points *on the segment the tool is moving along* at sample k:
+    its two ends and any other workcell point lying on it (within 1 µm) — such as point 8, on
+    no route but on the direct line 7–9, where link 2 strikes the obstacle. So the answer reads
+    "segment 7->P, 205 mm from P", never a point of another part of the route.
+
+    Parameters
+    ----------
+    table : CaseTable
+    k : int
+        Sample index.
+
+    Returns
+    -------
+    name : str
+    distance : float
+        m, rounded to 1 µm.
+
+    Examples
+    --------
     >>> table = build_case("direct")
-    >>> nearest_point(table, len(table.t) - 1)
-    ('9', 0.0)
+    >>> nearest_point(table, len(table.t) - 1), nearest_point(table, min_clearance(table)["index"])
+    (('9', 0.0), ('8', 0.0))
     """
-    names = list(table.points)
-    xy = np.array([table.points[n][:2] for n in names])
-    distance = np.linalg.norm(xy - table.p[k, :2], axis=1)
+    seg = int(table.segment[k])
+    a, b = (np.asarray(table.points[n][:2], dtype=float) for n in table.route[seg:seg + 2])
+    xy = {n: np.asarray(p[:2], dtype=float) for n, p in table.points.items()}
+    step = b - a
+    along = {n: np.clip(np.dot(p - a, step) / np.dot(step, step), 0.0, 1.0) for n, p in xy.items()}
+    names = [table.route[seg], table.route[seg + 1]] + [
+        n for n, p in xy.items() if n not in table.route[seg:seg + 2]
+        and np.linalg.norm(a + along[n] * step - p) < 1e-6]
+    distance = np.array([np.linalg.norm(xy[n] - table.p[k, :2]) for n in names])
     best = int(np.argmin(distance))
     return names[best], round(float(distance[best]), 6)
 
@@ -371,41 +423,123 @@ def nearest_point(table, k):
 def min_clearance(table):
     """Where the route comes closest to the obstacle.
 
+    Several samples can share the minimum up to rounding (a route symmetric about the
+    obstacle, like case I's 7-P-9, has mirror-image minima a few 1e-17 m apart): the **first**
+    sample within :data:`CLEARANCE_TIE_M` (1e-12 m) of the minimum is reported, so the answer
+    does not depend on floating-point noise.
+
     Returns
     -------
     dict
-        ``"clearance_m"``, ``"t_s"``, ``"link"`` (numbered from 1), ``"segment"`` (e.g.
-        ``"7->9"``), ``"nearest_point"`` (name of the point nearest the tool then), ``"index"``.
+        ``"clearance_m"`` (m), ``"t_s"`` (s), ``"link"`` (numbered from 1), ``"segment"`` (e.g.
+        ``"7->9"``), ``"nearest_point"`` (name of the point of that segment nearest the tool then,
+        see :func:`nearest_point`) and ``"nearest_point_m"`` (its distance, m), ``"index"``.
 
     Examples
     --------
     >>> where = min_clearance(build_case("direct"))
     >>> where["link"], where["segment"], where["nearest_point"], bool(where["clearance_m"] < 0)
     (2, '7->9', '8', True)
+    >>> where = min_clearance(build_case("1"))  # mid-leg 7->P (its mirror on P->9 ties)
+    >>> where["t_s"], where["segment"], round(where["clearance_m"], 4)
+    (4.74, '7->P', 0.0347)
     """
-    flat = int(np.argmin(table.link_clearance))
-    k, link = divmod(flat, table.link_clearance.shape[1])
+    per_sample = table.clearance
+    k = int(np.flatnonzero(per_sample <= per_sample.min() + CLEARANCE_TIE_M)[0])
+    link = int(np.argmin(table.link_clearance[k]))
+    name, distance = nearest_point(table, k)
     return {"clearance_m": float(table.link_clearance[k, link]), "t_s": float(table.t[k]), "link": link + 1,
-            "segment": table.segment_name(int(table.segment[k])), "nearest_point": nearest_point(table, k)[0],
-            "index": k}
+            "segment": table.segment_name(int(table.segment[k])), "nearest_point": name,
+            "nearest_point_m": distance, "index": k}
+
+
+def tool_peaks(table):
+    """Peak Cartesian tool speed and acceleration of the sampled route, against the workcell's limits.
+
+    The workcell's time law sizes every segment so that the tool stays within ``max_speed_m_s``
+    and ``max_acceleration_m_s2`` and lasts at least ``min_segment_s``; a ``move_time_s``
+    override (a what-if) can break all three. Each excess is reported in ``"warnings"`` (a
+    relative slack of 1e-9 allows for the rounding of durations to whole sample periods).
+
+    Parameters
+    ----------
+    table : CaseTable
+
+    Returns
+    -------
+    dict
+        ``"speed_m_s"``, ``"speed_t_s"``: peak ``|ṗ|`` (m/s) and when (s);
+        ``"acceleration_m_s2"``, ``"acceleration_t_s"``: peak ``|p̈|`` (m/s²) and when (s);
+        ``"shortest_segment"`` (e.g. ``"5->6"``) and ``"shortest_segment_s"`` (s);
+        ``"warnings"``: list of str, one per limit broken, each saying "exceeds the workcell
+        limit of ..." (empty when the route respects them).
+
+    Examples
+    --------
+    >>> peaks = tool_peaks(build_case("1"))
+    >>> round(peaks["speed_m_s"], 3), round(peaks["acceleration_m_s2"], 3), peaks["warnings"]
+    (0.498, 1.994, [])
+    >>> tool_peaks(build_case("1", move_time_s=1.0))["warnings"][0]
+    'peak tool speed 1.871 m/s at t = 3.96 s exceeds the workcell limit of 0.5 m/s'
+    """
+    law = table.time_law
+    speed, acceleration = np.linalg.norm(table.pd, axis=1), np.linalg.norm(table.pdd, axis=1)
+    ks, ka = int(np.argmax(speed)), int(np.argmax(acceleration))
+    durations = np.diff(table.starts)
+    short = int(np.argmin(durations))
+    warnings = []
+    if speed[ks] > law.max_speed_m_s * (1 + 1e-9):
+        warnings.append(f"peak tool speed {speed[ks]:.3f} m/s at t = {table.t[ks]:.2f} s exceeds the workcell "
+                        f"limit of {law.max_speed_m_s:g} m/s")
+    if acceleration[ka] > law.max_acceleration_m_s2 * (1 + 1e-9):
+        warnings.append(f"peak tool acceleration {acceleration[ka]:.3f} m/s² at t = {table.t[ka]:.2f} s exceeds "
+                        f"the workcell limit of {law.max_acceleration_m_s2:g} m/s²")
+    if durations[short] < law.min_segment_s * (1 - 1e-9):
+        warnings.append(f"segment {table.segment_name(short)} lasts {durations[short]:.2f} s: below the "
+                        f"workcell's min_segment_s (it exceeds the workcell limit of at least "
+                        f"{law.min_segment_s:g} s per segment)")
+    return {"speed_m_s": float(speed[ks]), "speed_t_s": float(table.t[ks]),
+            "acceleration_m_s2": float(acceleration[ka]), "acceleration_t_s": float(table.t[ka]),
+            "shortest_segment": table.segment_name(short), "shortest_segment_s": float(durations[short]),
+            "warnings": warnings}
+
+
+def describe_nearest(where):
+    """``"tool over point 8"`` or ``"tool 205 mm from point P"`` for a :func:`min_clearance` result.
+
+    >>> describe_nearest({"nearest_point": "P", "nearest_point_m": 0.2051})
+    'tool 205 mm from point P'
+    """
+    if where["nearest_point_m"] < 0.0005:
+        return f"tool over point {where['nearest_point']}"
+    return f"tool {where['nearest_point_m'] * 1000:.0f} mm from point {where['nearest_point']}"
 
 
 def summary(table):
-    """A short text summary: duration, peak |T_i|, minimum clearance and where.
+    """A short text summary: duration, peak |T_i|, tool speed and acceleration, minimum clearance and where.
+
+    A broken tool limit (a short ``move_time_s``) gets its own ``WARNING:`` line.
 
     Examples
     --------
     >>> print(summary(build_case("2")).splitlines()[0])
     case II (redundant, joint 2 locked 7->9): route 1-2-3-4-5-6-7-9, 714 samples, duration 7.13 s
+    >>> print(summary(build_case("2", move_time_s=0.5)).splitlines()[3])
+    WARNING: peak tool speed 3.413 m/s at t = 3.96 s exceeds the workcell limit of 0.5 m/s
     """
-    stats, where = torque_stats(table), min_clearance(table)
+    stats, where, tool = torque_stats(table), min_clearance(table), tool_peaks(table)
+    law = table.time_law
     lines = [f"{CASE_TITLES[table.case]}: route {'-'.join(table.route)}, {len(table.t)} samples, "
              f"duration {stats['duration_s']:.2f} s"]
     lines.append("peak |T| (N·m): " + ", ".join(
         f"T{j + 1} {stats['peak_Nm'][j]:.1f} at {stats['peak_t_s'][j]:.2f} s" for j in range(4)))
+    lines.append(f"tool: peak speed {tool['speed_m_s']:.3f} m/s at {tool['speed_t_s']:.2f} s, peak acceleration "
+                 f"{tool['acceleration_m_s2']:.3f} m/s² at {tool['acceleration_t_s']:.2f} s (workcell limits "
+                 f"{law.max_speed_m_s:g} m/s, {law.max_acceleration_m_s2:g} m/s², segments >= {law.min_segment_s:g} s)")
+    lines += [f"WARNING: {text}" for text in tool["warnings"]]
     verdict = "COLLISION" if where["clearance_m"] < 0 else "clear"
     lines.append(f"minimum clearance {where['clearance_m'] * 1000:.1f} mm ({verdict}) at t = {where['t_s']:.2f} s, "
-                 f"link {where['link']}, segment {where['segment']} (nearest point {where['nearest_point']})")
+                 f"link {where['link']}, segment {where['segment']} ({describe_nearest(where)})")
     if table.locked.any():
         t_locked = table.t[table.locked]
         lines.append(f"joint 2 locked from {t_locked[0]:.2f} s to {t_locked[-1]:.2f} s at "
@@ -426,11 +560,31 @@ def csv_rows(table):
     return rows + 0.0  # no "-0" in the file
 
 
+def _umask():
+    """The process umask, read without changing it where Linux allows (``/proc/self/status``).
+
+    Elsewhere it is set and restored at once (``os.umask`` can only be read by setting it).
+
+    >>> 0 <= _umask() <= 0o777
+    True
+    """
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("Umask:"):
+                return int(line.split()[1], 8)
+    except (OSError, ValueError, IndexError):
+        pass
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
 def write_csv(table, path):
     """Write the case table as CSV, atomically: a temp file in the same folder, then ``os.replace``.
 
-    An error on the way leaves no file at ``path`` (and no temp file). Columns: :data:`CSV_COLUMNS`;
-    ``joint2_locked`` is 0 or 1.
+    An error on the way leaves no new file at ``path`` (an old one stays as it was) and no temp
+    file. The file gets the mode a plain ``open()`` would give it (``0o666`` less the umask),
+    not the temp file's 0600. Columns: :data:`CSV_COLUMNS`; ``joint2_locked`` is 0 or 1.
 
     Parameters
     ----------
@@ -451,12 +605,14 @@ def write_csv(table, path):
     """
     path = Path(path)
     rows = csv_rows(table)
+    mode = 0o666 & ~_umask()  # what open() would give a new file; NamedTemporaryFile makes it 0600
     formats = ["%.12g"] * (rows.shape[1] - 1) + ["%d"]
     handle = tempfile.NamedTemporaryFile("w", dir=path.parent, prefix=f".{path.name}.", suffix=".tmp",
                                          delete=False, newline="")
     try:
         with handle:
             np.savetxt(handle, rows, delimiter=",", header=",".join(CSV_COLUMNS), comments="", fmt=formats)
+        os.chmod(handle.name, mode)
         os.replace(handle.name, path)
     except BaseException:
         Path(handle.name).unlink(missing_ok=True)
@@ -479,7 +635,8 @@ def add_arguments(parser):
     parser.add_argument("--robot", default=DEFAULT_ROBOT, help=f"robot TOML (default {DEFAULT_ROBOT})")
     parser.add_argument("--workcell", default=DEFAULT_WORKCELL, help=f"workcell TOML (default {DEFAULT_WORKCELL})")
     parser.add_argument("--move-time", type=float, default=None, metavar="S",
-                        help="duration of the case-specific part 7..9, s (default: from the time law)")
+                        help="duration of the case-specific part 7..9, s (default: from the time law); "
+                        "a what-if: the summary flags any tool limit it breaks")
     parser.add_argument("--csv", default=None, metavar="PATH", help="write one row per sample to this CSV file")
 
 
@@ -494,7 +651,7 @@ def run(args):
     >>> add_arguments(parser)
     >>> run(parser.parse_args(["direct"]))  # doctest: +ELLIPSIS
     direct 7->9 with all joints (collides): ...
-    minimum clearance -37.2 mm (COLLISION) at t = 5.42 s, link 2, segment 7->9 (nearest point 8)
+    minimum clearance -37.2 mm (COLLISION) at t = 5.42 s, link 2, segment 7->9 (tool over point 8)
     0
     """
     from .data import load_robot

@@ -122,10 +122,30 @@ def _planar_2r(u, v, la, lb, sign, names, where, p, solver):
     return theta_a, theta_a + rel
 
 
-def _planar_rates(theta_a, theta_b, la, lb, ud, vd, udd, vdd):
-    """θ̇ and θ̈ (absolute angles) of the planar two-link chain for given tip rates."""
+#: Below this |sin| of the relative angle between the two links of a planar pair the pair is
+#: taken as singular (in line: fully stretched or folded); 1e-6 rad is about 1e-13 m of reach
+#: short of full stretch for the paper arm, where the joint rates would be ~10⁶ times the tool speed.
+SINGULAR_SIN = 1e-6
+
+
+def _planar_rates(theta_a, theta_b, la, lb, ud, vd, udd, vdd, names, where, p, links):
+    """θ̇ and θ̈ (absolute angles) of the planar two-link chain for given tip rates.
+
+    Raises a :class:`LedlibError` naming the first sample where the two links are in line
+    (``|sin(θb − θa)| < SINGULAR_SIN``): the Jacobian is singular and the rates undefined.
+    """
+    sin_rel = np.sin(theta_b - theta_a)
+    bad = np.flatnonzero(np.abs(sin_rel) < SINGULAR_SIN)
+    if bad.size:
+        k = int(bad[0])
+        x, y, z = p[k]
+        shape = "fully stretched" if np.cos(theta_b[k] - theta_a[k]) > 0 else "fully folded"
+        more = f" ({bad.size} singular samples)" if bad.size > 1 else ""
+        raise LedlibError(f"{where}: {_sample_name(names, k, len(p))} at ({x:.4f}, {y:.4f}, {z:.4f}) m is singular: "
+                          f"the arm is {shape} ({links} in line, |sin| of their angle {abs(sin_rel[k]):.1e} "
+                          f"< {SINGULAR_SIN:g}), so its joint rates are undefined{more}")
     sa, ca, sb, cb = np.sin(theta_a), np.cos(theta_a), np.sin(theta_b), np.cos(theta_b)
-    det = la * lb * np.sin(theta_b - theta_a)  # J = [[-la sa, -lb sb], [la ca, lb cb]]
+    det = la * lb * sin_rel  # J = [[-la sa, -lb sb], [la ca, lb cb]]
 
     def solve(bu, bv):
         return (lb * cb * bu + lb * sb * bv) / det, (-la * ca * bu - la * sa * bv) / det
@@ -195,7 +215,9 @@ def solve_oriented(robot, p, pitch, pd=None, pdd=None, elbow="up", names=None):
     Raises
     ------
     LedlibError
-        A sample out of reach: it names the sample, where it is, and too far or too near.
+        A sample out of reach (it names the sample, where it is, and too far or too near), or
+        singular: links 2 and 3 in line (arm fully stretched or folded), where the joint rates
+        are undefined (``|sin q3| < SINGULAR_SIN``).
 
     Examples
     --------
@@ -209,6 +231,11 @@ def solve_oriented(robot, p, pitch, pd=None, pdd=None, elbow="up", names=None):
     ...
     ledlib.errors.LedlibError: ik: point 3 at (1.2000, 0.0000, 0.1000) m is out of reach: \
 wrist point from joint 2 too far: 1.2093 m > 0.7500 m
+    >>> stretched = np.sqrt(0.75**2 - 0.15**2)  # wrist 0.75 m = a2 + a3 from joint 2: links 2, 3 in line
+    >>> solve_oriented(robot, [stretched, 0.0, 0.1], -np.pi / 2, names="point P")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ledlib.errors.LedlibError: ik: point P at (0.7348, 0.0000, 0.1000) m is singular: the arm is fully stretched ...
     """
     where = "ik"
     if elbow not in ("up", "down"):
@@ -222,7 +249,8 @@ wrist point from joint 2 too far: 1.2093 m > 0.7500 m
     v = p[:, 2] - geo.d1 - geo.a4 * np.sin(pitch)
     sign = -1.0 if elbow == "up" else 1.0
     th2, th3 = _planar_2r(u, v, geo.a2, geo.a3, sign, names, where, p, "wrist point from joint 2")
-    w2, w3, a2, a3 = _planar_rates(th2, th3, geo.a2, geo.a3, rd, pd[:, 2], rdd, pdd[:, 2])
+    w2, w3, a2, a3 = _planar_rates(th2, th3, geo.a2, geo.a3, rd, pd[:, 2], rdd, pdd[:, 2], names, where, p,
+                                   "links 2 and 3")
     q = np.stack([q1, th2, th3 - th2, pitch - th3], axis=1)
     qd = np.stack([q1d, w2, w3 - w2, -w3], axis=1)
     qdd = np.stack([q1dd, a2, a3 - a2, -a3], axis=1)
@@ -256,6 +284,12 @@ def solve_locked(robot, p, q2_locked, pd=None, pdd=None, wrist="down", names=Non
         All four joints, rad, rad/s, rad/s²; column 1 (q2) is ``q2_locked`` and its rates are
         exactly zero.
 
+    Raises
+    ------
+    LedlibError
+        A sample out of reach from the locked elbow, or singular: links 3 and 4 in line
+        (``|sin q4| < SINGULAR_SIN``), where the joint rates are undefined.
+
     Examples
     --------
     >>> from ledlib import paper_arm
@@ -278,7 +312,8 @@ def solve_locked(robot, p, q2_locked, pd=None, pdd=None, wrist="down", names=Non
     v = p[:, 2] - geo.d1 - geo.a2 * np.sin(th2)
     sign = -1.0 if wrist == "down" else 1.0
     th3, th4 = _planar_2r(u, v, geo.a3, geo.a4, sign, names, where, p, "tool point from the locked elbow")
-    w3, w4, a3, a4 = _planar_rates(th3, th4, geo.a3, geo.a4, rd, pd[:, 2], rdd, pdd[:, 2])
+    w3, w4, a3, a4 = _planar_rates(th3, th4, geo.a3, geo.a4, rd, pd[:, 2], rdd, pdd[:, 2], names, where, p,
+                                   "links 3 and 4")
     zero = np.zeros_like(q1)
     q = np.stack([q1, np.full_like(q1, th2), th3 - th2, th4 - th3], axis=1)
     qd = np.stack([q1d, zero, w3, w4 - w3], axis=1)

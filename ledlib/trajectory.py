@@ -76,11 +76,23 @@ def snap_durations(durations_s, rate_hz):
     --------
     >>> snap_durations([0.123, 1.0], 100).tolist()
     [0.13, 1.0]
+    >>> snap_durations([0.5, 0.0], 100)
+    Traceback (most recent call last):
+    ...
+    ledlib.errors.LedlibError: trajectory: segment durations must be positive numbers, got [0.5, 0] s: \
+segment 1 (0-based) has 0 s (a zero-length segment with no minimum duration?)
     """
     rate = _rate(rate_hz)
     durations = np.atleast_1d(np.asarray(durations_s, dtype=float))
-    if durations.ndim != 1 or durations.size == 0 or not np.all(np.isfinite(durations)) or np.any(durations <= 0):
-        raise LedlibError(f"trajectory: segment durations must be positive numbers, got {durations_s!r}")
+    if durations.ndim != 1 or durations.size == 0:
+        raise LedlibError(f"trajectory: segment durations must be a non-empty list of numbers, "
+                          f"got shape {durations.shape}")
+    bad = np.flatnonzero(~(np.isfinite(durations) & (durations > 0)))
+    if bad.size:  # one line: the values, and the first bad segment (0-based)
+        values = ", ".join(f"{d:.6g}" for d in durations)
+        raise LedlibError(f"trajectory: segment durations must be positive numbers, got [{values}] s: "
+                          f"segment {int(bad[0])} (0-based) has {durations[bad[0]]:.6g} s "
+                          f"(a zero-length segment with no minimum duration?)")
     return np.ceil(durations * rate - 1e-9) / rate
 
 

@@ -239,6 +239,12 @@ def _number(table, key, where, positive=False, minimum=None):
     return float(value)
 
 
+def _require(table, key, where):
+    if key not in table:
+        raise LedlibError(f"{where}: missing field '{key}'")
+    return table[key]
+
+
 def _table(doc, key, where):
     value = doc.get(key)
     if not isinstance(value, dict):
@@ -303,7 +309,7 @@ def workcell_from_dict(doc, source="workcell"):
         if not isinstance(value, dict):
             raise LedlibError(f"{where}: expected a table like {{ xy_m = [x, y] }}, got {value!r}")
         _unknown(value, ("xy_m", "note"), where)
-        xy = value.get("xy_m")
+        xy = _require(value, "xy_m", where)
         if (not isinstance(xy, list) or len(xy) != 2
                 or any(isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) for v in xy)):
             raise LedlibError(f"{where}: field 'xy_m': expected [x, y] in metres, got {xy!r}")
@@ -312,17 +318,19 @@ def workcell_from_dict(doc, source="workcell"):
     where = f"{source}: [obstacle]"
     table = _table(doc, "obstacle", source)
     _unknown(table, ("name", "shape", "start_m", "end_m", "radius_m", "note"), where)
-    if table.get("shape") != "capsule":
-        raise LedlibError(f"{where}: field 'shape': {table.get('shape')!r} is not 'capsule' "
+    shape = _require(table, "shape", where)
+    if shape != "capsule":
+        raise LedlibError(f"{where}: field 'shape': {shape!r} is not 'capsule' "
                           f"(a sphere is a capsule whose start_m and end_m coincide)")
-    obstacle = Obstacle(str(table.get("name", "obstacle")), _point(table.get("start_m"), where, "start_m"),
-                        _point(table.get("end_m"), where, "end_m"),
+    obstacle = Obstacle(str(table.get("name", "obstacle")),
+                        _point(_require(table, "start_m", where), where, "start_m"),
+                        _point(_require(table, "end_m", where), where, "end_m"),
                         _number(table, "radius_m", where, positive=True))
 
     where = f"{source}: [link_radii]"
     table = _table(doc, "link_radii", source)
     _unknown(table, ("radius_m", "note"), where)
-    radii = table.get("radius_m")
+    radii = _require(table, "radius_m", where)
     if not isinstance(radii, list) or len(radii) != 4:
         raise LedlibError(f"{where}: field 'radius_m': expected 4 radii (links 1-4) in metres, got {radii!r}")
     radii = np.array([_number({"radius_m": r}, "radius_m", where, positive=True) for r in radii])
@@ -330,8 +338,9 @@ def workcell_from_dict(doc, source="workcell"):
     where = f"{source}: [time_law]"
     table = _table(doc, "time_law", source)
     _unknown(table, ("kind", "max_speed_m_s", "max_acceleration_m_s2", "min_segment_s", "rate_hz", "note"), where)
-    if table.get("kind") != "quintic":
-        raise LedlibError(f"{where}: field 'kind': {table.get('kind')!r} is not 'quintic'")
+    kind = _require(table, "kind", where)
+    if kind != "quintic":
+        raise LedlibError(f"{where}: field 'kind': {kind!r} is not 'quintic'")
     time_law = TimeLaw(_number(table, "max_speed_m_s", where, positive=True),
                        _number(table, "max_acceleration_m_s2", where, positive=True),
                        _number(table, "min_segment_s", where, minimum=0.0),
@@ -343,7 +352,7 @@ def workcell_from_dict(doc, source="workcell"):
     _unknown(table, (*keys, "note"), where)
     route = {}
     for key in keys:
-        value = table.get(key)
+        value = _require(table, key, where)
         if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
             raise LedlibError(f"{where}: field '{key}': expected a list of point names, got {value!r}")
         unknown = [v for v in value if v not in points]
@@ -353,6 +362,10 @@ def workcell_from_dict(doc, source="workcell"):
         for a, b in itertools.pairwise(value):
             if a == b:
                 raise LedlibError(f"{where}: field '{key}': point {a!r} follows itself")
+            if np.array_equal(points[a], points[b]):  # a zero-length segment: no straight line to time
+                raise LedlibError(f"{where}: field '{key}': points {a!r} and {b!r} have the same coordinates "
+                                  f"{points[a][:2].tolist()} m, a zero-length segment (drop one of them "
+                                  f"from the route)")
         route[key] = value
     if not route["before"]:
         raise LedlibError(f"{where}: field 'before': needs at least the start point")

@@ -1,11 +1,16 @@
 """The section-5 cases end to end: CLI, CSV, dynamics identity, locking, clearance claims."""
 
+import dataclasses
+import os
+import stat
+import tomllib
+
 import numpy as np
 import pytest
 
 from ledlib import LedlibError, paper_arm
 from ledlib.__main__ import main
-from ledlib.cases import CSV_COLUMNS, build_case, min_clearance, torque_stats, write_csv
+from ledlib.cases import CSV_COLUMNS, build_case, min_clearance, nearest_point, summary, torque_stats, write_csv
 from ledlib.data import resolve
 
 CASE_IDS = ("1", "2", "direct")
@@ -88,7 +93,7 @@ def test_clearance_claims(tables, csvs):
     direct = min_clearance(tables["direct"])
     one, two = min_clearance(tables["1"]), min_clearance(tables["2"])
     assert direct["clearance_m"] < -0.02 and direct["link"] == 2 and direct["segment"] == "7->9"
-    assert direct["nearest_point"] == "8"
+    assert direct["nearest_point"] == "8" and direct["nearest_point_m"] < 1e-3
     direct_links = tables["direct"].link_clearance.min(axis=0)
     assert np.all(np.delete(direct_links, 1) > 0)  # only link 2 strikes
     assert one["clearance_m"] > 0.02 and two["clearance_m"] > 0.02
@@ -129,7 +134,29 @@ def test_atomic_csv_write_leaves_nothing_on_error(tables, tmp_path, monkeypatch)
     assert list(tmp_path.iterdir()) == []
 
 
-def test_atomic_csv_write_keeps_an_old_file_on_error(tmp_path, capsys):
+def test_atomic_csv_write_keeps_an_old_file_on_a_write_error(tables, tmp_path, monkeypatch):
+    """The write itself fails after some rows: the old file is intact and no temp file is left."""
+    import ledlib.cases
+
+    real_savetxt = np.savetxt
+    written = {}
+
+    def savetxt_then_fail(handle, rows, **kwargs):
+        real_savetxt(handle, rows[:10], **kwargs)  # header and ten rows reach the temp file
+        handle.flush()
+        written["bytes"] = handle.tell()
+        raise OSError("disk full (simulated)")
+
+    monkeypatch.setattr(ledlib.cases.np, "savetxt", savetxt_then_fail)
+    target = tmp_path / "out.csv"
+    target.write_text("old\n")
+    with pytest.raises(OSError, match="disk full"):
+        write_csv(tables["1"], target)
+    assert written["bytes"] > 1000  # the failure really came in the middle of writing
+    assert target.read_text() == "old\n" and [p.name for p in tmp_path.iterdir()] == ["out.csv"]
+
+
+def test_build_error_keeps_an_old_csv(tmp_path, capsys):
     target = tmp_path / "out.csv"
     target.write_text("old\n")
     bad = tmp_path / "cell.toml"
@@ -138,6 +165,18 @@ def test_atomic_csv_write_keeps_an_old_file_on_error(tmp_path, capsys):
     assert target.read_text() == "old\n" and sorted(p.name for p in tmp_path.iterdir()) == ["cell.toml", "out.csv"]
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "point 'P'" in err and "too far" in err
+
+
+@pytest.mark.parametrize("umask", [0o022, 0o027, 0o002], ids=oct)
+def test_csv_gets_the_mode_of_a_plain_new_file(tables, tmp_path, umask):
+    old = os.umask(umask)
+    try:
+        out = write_csv(tables["1"], tmp_path / "case1.csv")
+        plain = tmp_path / "plain.txt"
+        plain.write_text("x")  # what open() gives under this umask
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE(out.stat().st_mode) == 0o666 & ~umask == stat.S_IMODE(plain.stat().st_mode)
 
 
 @pytest.mark.parametrize("argv, needle", [
@@ -222,3 +261,131 @@ def test_release_posture_mismatch_is_an_error(tmp_path):
     path.write_text(text)
     with pytest.raises(LedlibError, match=r"releases joint 2 at point '9'.*same distance"):
         build_case("2", workcell=load_workcell(path))
+
+
+def case2_only_cell(tmp_path):
+    """Like the reviewer's wc_case2_only.toml: tool level (pitch 0) at the shoulder height, 7 and 9
+    close to the base, so that on the line 7-9 (0.15 m from the axis) the wrist would come within
+    |a2 - a3| of joint 2: the tool-held arm cannot follow it, the locked arm can."""
+    text = resolve("data/workcell.toml").read_text()
+    for old, new in (("working_height_m = 0.10", "working_height_m = 0.40"),
+                     ("tool_pitch_deg = -90.0", "tool_pitch_deg = 0.0"),
+                     ('"7" = { xy_m = [0.505, -0.455]', '"7" = { xy_m = [0.150, -0.476]'),
+                     ('"9" = { xy_m = [0.505, 0.455]', '"9" = { xy_m = [0.150, 0.476]')):
+        assert old in text
+        text = text.replace(old, new)
+    path = tmp_path / "case2_only.toml"
+    path.write_text(text)
+    return path
+
+
+def test_route_only_the_locked_arm_can_follow(tmp_path, capsys):
+    from ledlib.workcell import load_workcell
+
+    path = case2_only_cell(tmp_path)
+    cell = load_workcell(path)
+    # independently: at the middle of 7-9 the wrist (tool less a4 along the level tool) is
+    # 0.15 - 0.15 = 0 m from joint 2 in the arm's plane, nearer than |a2 - a3| = 0.05 m
+    robot = paper_arm()
+    a2, a3, a4 = (link.a for link in robot.links[1:])
+    assert abs(0.150 - a4) < abs(a2 - a3)
+    table = build_case("2", robot, cell)
+    assert table.locked.any()
+    assert np.allclose(robot.fkine(table.q)[:, -1, :3, 3], table.p, atol=1e-12)  # the locked arm reaches all 7-9
+    assert np.all(table.q[table.locked, 1] == table.q[table.locked, 1][0])
+    assert np.isfinite(table.T).all()
+    with pytest.raises(LedlibError, match=r"route of case direct, t = .* \(segment 7->9\) .* out of reach"):
+        build_case("direct", robot, cell)
+    assert main(["case", "direct", "--workcell", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "segment 7->9" in err and "too near" in err
+    assert main(["case", "2", "--workcell", str(path)]) == 0
+
+
+def test_default_cases_respect_the_tool_limits(tables):
+    """From finite differences of the tool point of fkine(q): peak speed and acceleration within
+    the limits of the TOML (read here directly) and every segment at least min_segment_s."""
+    doc = tomllib.loads(resolve("data/workcell.toml").read_text())
+    law = doc["time_law"]
+    dt = 1.0 / law["rate_hz"]
+    robot = paper_arm()
+    for case, table in tables.items():
+        x = robot.fkine(table.q)[:, -1, :3, 3]
+        speed = np.linalg.norm(x[2:] - x[:-2], axis=1) / (2 * dt)
+        acceleration = np.linalg.norm(x[2:] - 2 * x[1:-1] + x[:-2], axis=1) / dt**2
+        assert speed.max() <= law["max_speed_m_s"] and acceleration.max() <= law["max_acceleration_m_s2"]
+        assert speed.max() > 0.99 * law["max_speed_m_s"]  # the limits bind: the route is as quick as allowed
+        assert acceleration.max() > 0.99 * law["max_acceleration_m_s2"]
+        # arrival times at each route point, found from the tool position
+        arrivals, k = [], 0
+        for name in table.route:
+            xy = doc["points"][name]["xy_m"]
+            target = np.array([xy[0], xy[1], doc["working_height_m"]])
+            k += int(np.flatnonzero(np.linalg.norm(x[k:] - target, axis=1) < 1e-12)[0])
+            arrivals.append(k * dt)
+        assert np.diff(arrivals).min() >= law["min_segment_s"] - 1e-9, case
+
+
+def test_short_move_time_is_flagged(capsys):
+    doc = tomllib.loads(resolve("data/workcell.toml").read_text())
+    assert main(["case", "1"]) == 0
+    assert "WARNING" not in capsys.readouterr().out
+    assert main(["case", "1", "--move-time", "1.0"]) == 0
+    out = capsys.readouterr().out
+    # 7-P and P-9 get 0.5 s each; peak of the quintic 15/8 L/T at mid-segment (a sample)
+    p7, pp = (np.array(doc["points"][n]["xy_m"]) for n in ("7", "P"))
+    peak = 15 / 8 * np.linalg.norm(pp - p7) / 0.5
+    assert f"WARNING: peak tool speed {peak:.3f} m/s" in out and "exceeds the workcell limit of 0.5 m/s" in out
+    assert "exceeds the workcell limit of 2 m/s²" in out
+    assert main(["case", "1", "--move-time", "0.6"]) == 0  # 0.3 s per leg, below min_segment_s = 0.5 s
+    assert "segment 7->P lasts 0.30 s" in capsys.readouterr().out
+    from ledlib.case_widgets import case_response, render_response
+
+    text = render_response(case_response("1", 8, 5, 3, 1.5, 0.4, 0.4, 0.35, 0.15, move_time_s=1.0))[0]
+    assert "WARNING: peak tool speed" in text and "exceeds the workcell limit of 0.5 m/s" in text
+
+
+def test_singular_point_is_named(tmp_path):
+    from ledlib.workcell import load_workcell
+
+    # P at the full stretch: wrist sqrt(r^2 + (z - d1 + a4)^2) = a2 + a3 with z = 0.1, d1 = 0.4, a4 = 0.15
+    r = np.sqrt((0.4 + 0.35) ** 2 - (0.1 - 0.4 + 0.15) ** 2)
+    path = tmp_path / "cell.toml"
+    path.write_text(resolve("data/workcell.toml").read_text().replace("[0.710, 0.000]", f"[{float(r)!r}, 0.000]"))
+    with pytest.raises(LedlibError, match=r"point 'P' at .* is singular: the arm is fully stretched"):
+        build_case("1", workcell=load_workcell(path))
+
+
+def test_minimum_clearance_tie_goes_to_the_first_sample(tables):
+    one = tables["1"]
+    where = min_clearance(one)
+    # case I is mirror-symmetric about y = 0: the minimum on 7->P has a twin on P->9
+    k = where["index"]
+    twin = int(np.argmin(np.linalg.norm(one.p - one.p[k] * [1, -1, 1], axis=1)))
+    assert twin > k and abs(one.clearance[twin] - one.clearance[k]) < 1e-12
+    assert where["segment"] == "7->P" and where["t_s"] == pytest.approx(4.74)
+    # a later sample smaller by noise (1e-15 m) does not win; one smaller by 1e-9 m does
+    for delta, expected in ((1e-15, 100), (1e-9, 200)):
+        lc = one.link_clearance.copy()
+        lc[100, 1], lc[200, 1] = -1.0, -1.0 - delta
+        assert min_clearance(dataclasses.replace(one, link_clearance=lc))["index"] == expected
+
+
+def test_nearest_point_is_on_the_current_segment(tables):
+    one = tables["1"]
+    where = min_clearance(one)
+    k = where["index"]
+    xy = {n: one.points[n][:2] for n in one.points}
+    distances = {n: np.linalg.norm(one.p[k, :2] - p) for n, p in xy.items()}
+    assert min(distances, key=distances.get) == "5"  # point 5 is nearer in XY, but on another segment
+    assert nearest_point(one, k) == ("P", round(float(distances["P"]), 6))
+    assert "segment 7->P (tool 205 mm from point P)" in summary(one)
+
+
+def test_unknown_case_in_the_widget_is_a_ledlib_error():
+    from ledlib.case_widgets import case_response, case_torque_panel
+
+    with pytest.raises(LedlibError, match="unknown case '3'"):
+        case_response("3", 8, 5, 3, 1.5, 0.4, 0.4, 0.35, 0.15)
+    with pytest.raises(LedlibError, match="unknown case '3'"):
+        case_torque_panel("3")

@@ -89,3 +89,24 @@ def test_wrong_structure_and_branch_are_errors():
         arm_geometry(other)
     with pytest.raises(LedlibError, match="elbow 'sideways'"):
         solve_oriented(ROBOT, [0.5, 0, 0.1], 0.0, elbow="sideways")
+
+
+def test_stretched_and_folded_postures_are_singular():
+    d1, a2, a3, a4 = 0.4, 0.4, 0.35, 0.15  # data/robots/paper_arm.toml
+    # tool down at z = 0.1: the wrist is (r, 0.1 - d1 + a4) from joint 2; full stretch at a2 + a3
+    r = np.sqrt((a2 + a3) ** 2 - (0.1 - d1 + a4) ** 2)
+    with pytest.raises(LedlibError, match=r"point P at \(0\.7348, .* is singular: the arm is fully stretched "
+                                          r"\(links 2 and 3 in line"):
+        solve_oriented(ROBOT, [r, 0.0, 0.1], -np.pi / 2, names="point P")
+    # tool level at the shoulder height: the wrist is r - a4 from joint 2; folded at |a2 - a3|
+    with pytest.raises(LedlibError, match="is singular: the arm is fully folded"):
+        solve_oriented(ROBOT, [a4 + abs(a2 - a3), 0.0, d1], 0.0, pd=[0.0, 0.1, 0.0])
+    # joint 2 locked level: the tool is a3 + a4 from the elbow when links 3 and 4 are in line
+    with pytest.raises(LedlibError, match=r"sample 1 .* is singular: .*links 3 and 4 in line"):
+        solve_locked(ROBOT, [[a2 + 0.3, 0.0, d1 - 0.1], [a2 + a3 + a4, 0.0, d1]], 0.0)
+    # just short of the stretch the rates are finite and agree with finite differences of the IK
+    p, v = np.array([r - 1e-3, 0.0, 0.1]), np.array([-0.01, 0.02, 0.0])
+    _, qd, _ = solve_oriented(ROBOT, p, -np.pi / 2, pd=v)
+    h = 1e-7
+    fd = (solve_oriented(ROBOT, p + h * v, -np.pi / 2)[0] - solve_oriented(ROBOT, p - h * v, -np.pi / 2)[0]) / (2 * h)
+    assert np.all(np.isfinite(qd)) and np.allclose(qd, fd, rtol=1e-5, atol=1e-6)

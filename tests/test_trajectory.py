@@ -84,3 +84,12 @@ def test_mismatched_points_and_durations():
         cartesian_path(np.zeros((3, 3)), [1.0], 100)
     with pytest.raises(LedlibError, match="rate_hz"):
         cartesian_path(np.zeros((2, 3)), [1.0], 0)
+
+
+def test_zero_duration_error_is_one_line():
+    points = np.array([[0.3, -0.5, 0.1], [0.3, -0.6, 0.1], [0.4, -0.5, 0.1], [0.4, -0.4, 0.1], [0.5, -0.3, 0.1],
+                       [0.6, -0.3, 0.1], [0.6, -0.3, 0.1], [0.5, 0.4, 0.1], [0.5, 0.5, 0.1]])  # 6 == 5: zero length
+    durations = limited_durations(np.linalg.norm(np.diff(points, axis=0), axis=1), 0.5, 2.0, 0.0)
+    with pytest.raises(LedlibError, match=r"segment 5 \(0-based\) has 0 s") as err:
+        cartesian_path(points, durations, 100)
+    assert "\n" not in str(err.value)

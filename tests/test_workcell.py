@@ -35,16 +35,55 @@ def test_segment_distance_hand_cases(p0, p1, q0, q1, expected):
     assert float(segment_distance(q0, q1, p0, p1)[0]) == pytest.approx(expected, abs=1e-12)
 
 
-def test_segment_distance_batched_against_dense_sampling():
+def _point_to_segment(x, q0, q1):
+    """Exact distance from points x (..., 3) to segments q0-q1 (..., 3), by projection."""
+    d = q1 - q0
+    e = np.einsum("...i,...i", d, d)
+    t = np.clip(np.einsum("...i,...i", x - q0, d) / np.where(e > 0, e, 1.0), 0.0, 1.0)
+    return np.linalg.norm(x - (q0 + t[..., None] * d), axis=-1)
+
+
+def _reference_distance(p0, p1, q0, q1, iterations=100):
+    """Minimise f(s) = distance(p0 + s (p1 - p0), segment q0-q1) over s in [0, 1] by ternary search.
+
+    f is convex (the distance to a convex set along a line), so ternary search converges to the
+    minimum; after 100 steps the bracket is (2/3)^100 ~ 2e-18 wide, and f is |p1 - p0|-Lipschitz,
+    so the result is exact to rounding (~1e-15 m for unit-sized segments).
+    """
+    lo, hi = np.zeros(p0.shape[:-1]), np.ones(p0.shape[:-1])
+    f = lambda s: _point_to_segment(p0 + s[..., None] * (p1 - p0), q0, q1)  # noqa: E731
+    for _ in range(iterations):
+        m1, m2 = lo + (hi - lo) / 3, hi - (hi - lo) / 3
+        right = f(m1) <= f(m2)  # the minimum is not beyond m2
+        hi, lo = np.where(right, m2, hi), np.where(right, lo, m1)
+    return f(0.5 * (lo + hi))
+
+
+def test_segment_distance_batched_against_a_reference_minimisation():
     rng = np.random.default_rng(7)
-    P0, P1, Q0, Q1 = (rng.normal(size=(100, 3)) for _ in range(4))
-    distance, _, _ = segment_distance(P0, P1, Q0, Q1)
-    u = np.linspace(0, 1, 151)
-    A = P0[:, None, :] + u[None, :, None] * (P1 - P0)[:, None, :]
-    B = Q0[:, None, :] + u[None, :, None] * (Q1 - Q0)[:, None, :]
-    brute = np.linalg.norm(A[:, :, None, :] - B[:, None, :, :], axis=-1).min(axis=(1, 2))
-    assert np.all(distance <= brute + 1e-12)
-    assert np.all(brute - distance < 0.02)
+    n = 400
+    P0, P1, Q0 = (rng.normal(size=(n, 3)) for _ in range(3))
+    Q1 = rng.normal(size=(n, 3))
+    # degenerate kinds too: exactly and nearly parallel, collinear, a near-point, a point
+    Q1[:50] = Q0[:50] + (P1 - P0)[:50] * rng.uniform(-2, 2, (50, 1))
+    Q1[50:100] = Q0[50:100] + (P1 - P0)[50:100] * rng.uniform(-2, 2, (50, 1)) + rng.normal(size=(50, 3)) * 1e-7
+    Q0[100:150] = P0[100:150] + (P1 - P0)[100:150] * 1.5
+    Q1[100:150] = P0[100:150] + (P1 - P0)[100:150] * 2.5
+    Q1[150:200] = Q0[150:200] + rng.normal(size=(50, 3)) * 1e-9
+    P1[200:250] = P0[200:250]
+    distance, s, t = segment_distance(P0, P1, Q0, Q1)
+    error = np.abs(distance - _reference_distance(P0, P1, Q0, Q1))
+    exact = np.r_[0:50, 100:150, 200:n]  # generic, exactly parallel, collinear, point: exact to rounding
+    assert error[exact].max() < 1e-12
+    # nearly parallel (angle ~1e-7 rad): segment_distance takes sin² of the angle below 1e-12 as
+    # parallel, which moves the closest points by at most sin(angle) ~ 1e-6 times the length
+    length = np.maximum(np.linalg.norm(P1 - P0, axis=1), np.linalg.norm(Q1 - Q0, axis=1))
+    assert np.all(error[50:100] <= 1e-6 * length[50:100])
+    # a near-point segment (length ~1e-9 m): off by at most its length
+    assert np.all(error[150:200] <= np.linalg.norm(Q1 - Q0, axis=1)[150:200] + 1e-12)
+    # and s, t name points at that distance
+    gap = P0 + s[:, None] * (P1 - P0) - (Q0 + t[:, None] * (Q1 - Q0))
+    assert np.allclose(np.linalg.norm(gap, axis=1), distance, atol=1e-12)
 
 
 def test_link_segments_and_clearance_shapes():
@@ -99,6 +138,16 @@ def edited(tmp_path, old, new, count=1):
     ("working_height_m = 0.10", "working_height_m = true", r"field 'working_height_m'"),
     ('name = "paper_section_5"', 'nmae = "paper_section_5"', r"unknown field 'nmae'"),
     ("[time_law]", "[time_laws]", r"unknown field 'time_laws'"),
+    ("start_m = [0.26, -0.05, 0.58]", "", r"\[obstacle\]: missing field 'start_m'"),
+    ("end_m = [0.26, 0.05, 0.58]", "", r"\[obstacle\]: missing field 'end_m'"),
+    ('shape = "capsule"', "", r"\[obstacle\]: missing field 'shape'"),
+    ('kind = "quintic"', "", r"\[time_law\]: missing field 'kind'"),
+    ("radius_m = [0.060, 0.050, 0.040, 0.030]", "", r"\[link_radii\]: missing field 'radius_m'"),
+    ('before = ["1", "2", "3", "4", "5", "6", "7"]', "", r"\[route\]: missing field 'before'"),
+    ("after = []", "", r"\[route\]: missing field 'after'"),
+    ('direct = ["7", "9"]', "", r"\[route\]: missing field 'direct'"),
+    ('"2" = { xy_m = [0.300, -0.620] }', '"2" = { note = "no coordinates" }',
+     r"\[points\] entry '2': missing field 'xy_m'"),
 ])
 def test_bad_files_name_file_entry_field(tmp_path, old, new, message):
     path = edited(tmp_path, old, new)
@@ -113,3 +162,13 @@ def test_missing_and_malformed_files(tmp_path):
     bad.write_text("points = [")
     with pytest.raises(LedlibError, match="not valid TOML"):
         load_workcell(bad)
+
+
+def test_zero_length_segment_is_a_one_line_error(tmp_path):
+    path = edited(tmp_path, '"7" = { xy_m = [0.505, -0.455]', '"7" = { xy_m = [0.600, -0.350]')  # = point 6
+    with pytest.raises(LedlibError) as err:
+        load_workcell(path)
+    message = str(err.value)
+    assert "\n" not in message
+    assert re.search(re.escape(str(path)) + r": \[route\]: field 'before': points '6' and '7' have the same "
+                     r"coordinates \[0\.6, -0\.35\] m, a zero-length segment", message)
