@@ -188,6 +188,17 @@ def _check_axis(r, p, names, where):
                           f"joint-1 axis: q1 is undefined there (too near)")
 
 
+def _tool_samples(robot, p, pd, pdd, names, where):
+    """What both solvers start from: the arm's geometry, the tool samples (N, 3) with their
+    rates, whether one sample was given, and joint 1's solution with the horizontal reach."""
+    geo = arm_geometry(robot)
+    p, single = _as_samples(p, "p", where)
+    pd, pdd = _rates_or_zero(pd, p), _rates_or_zero(pdd, p)
+    yaw = _base_yaw(p, pd, pdd)
+    _check_axis(yaw[3], p, names, where)
+    return geo, p, single, pd, pdd, yaw
+
+
 def solve_oriented(robot, p, pitch, pd=None, pdd=None, elbow="up", names=None):
     """All four joints for tool position (x, y, z) and tool pitch φ = q2 + q3 + q4.
 
@@ -240,11 +251,7 @@ wrist point from joint 2 too far: 1.2093 m > 0.7500 m
     where = "ik"
     if elbow not in ("up", "down"):
         raise LedlibError(f"{where}: elbow {elbow!r} is not 'up' or 'down'")
-    geo = arm_geometry(robot)
-    p, single = _as_samples(p, "p", where)
-    pd, pdd = _rates_or_zero(pd, p), _rates_or_zero(pdd, p)
-    q1, q1d, q1dd, r, rd, rdd = _base_yaw(p, pd, pdd)
-    _check_axis(r, p, names, where)
+    geo, p, single, pd, pdd, (q1, q1d, q1dd, r, rd, rdd) = _tool_samples(robot, p, pd, pdd, names, where)
     u = r - geo.a4 * np.cos(pitch)
     v = p[:, 2] - geo.d1 - geo.a4 * np.sin(pitch)
     sign = -1.0 if elbow == "up" else 1.0
@@ -302,11 +309,7 @@ def solve_locked(robot, p, q2_locked, pd=None, pdd=None, wrist="down", names=Non
     where = "ik (joint 2 locked)"
     if wrist not in ("up", "down"):
         raise LedlibError(f"{where}: wrist {wrist!r} is not 'up' or 'down'")
-    geo = arm_geometry(robot)
-    p, single = _as_samples(p, "p", where)
-    pd, pdd = _rates_or_zero(pd, p), _rates_or_zero(pdd, p)
-    q1, q1d, q1dd, r, rd, rdd = _base_yaw(p, pd, pdd)
-    _check_axis(r, p, names, where)
+    geo, p, single, pd, pdd, (q1, q1d, q1dd, r, rd, rdd) = _tool_samples(robot, p, pd, pdd, names, where)
     th2 = float(q2_locked)
     u = r - geo.a2 * np.cos(th2)
     v = p[:, 2] - geo.d1 - geo.a2 * np.sin(th2)
