@@ -12,7 +12,7 @@ import time
 import numpy as np
 import pandas as pd
 
-from .paper import paper_arm
+from .paper import paper_arm, paper_arm_parameters
 from .robot import Link, Manipulator
 from .symbolic import paper_arm_numeric
 
@@ -118,13 +118,13 @@ def benchmark(samples=100_000, repeat=3):
     robot = paper_arm()
     q, qd, qdd = _motion(robot.n, samples)
     closed = paper_arm_numeric()
-    masses = {f"m{i}": link.mass for i, link in enumerate(robot.links, start=1)}
-    lengths = {"l1": robot.links[0].d, **{f"l{i}": robot.links[i - 1].a for i in (2, 3, 4)}}
+    masses, lengths = paper_arm_parameters(robot)
+    values = {f"{symbol}{i}": v for symbol, row in (("m", masses), ("l", lengths)) for i, v in enumerate(row, start=1)}
     runs = {
         "ledlib newton-euler (batched)": lambda: robot.inverse_dynamics(q, qd, qdd, method="newton-euler"),
         "ledlib lagrange-euler (batched)": lambda: robot.inverse_dynamics(q, qd, qdd, method="lagrange-euler"),
         "ledlib closed form numeric() (sympy)": lambda: closed.inverse_dynamics(
-            q, qd, qdd, g=-robot.gravity[2], **masses, **lengths),
+            q, qd, qdd, g=-robot.gravity[2], **values),
     }
     reference = _pinocchio_loop(robot, q, qd, qdd)
     if reference is not None:

@@ -15,9 +15,8 @@ from matplotlib.figure import Figure
 
 from . import case_plots
 from .cases import CASE_TITLES, min_clearance, paper_case, tool_peaks, torque_stats
-from .data import read_toml
 from .errors import LedlibError
-from .paper import PAPER_ARM_FILE
+from .paper import paper_arm, paper_arm_parameters
 from .widgets import Panel, slider
 from .workcell import CASES
 
@@ -124,11 +123,6 @@ def render_response(response):
     return text, [fig]
 
 
-def _paper_defaults():
-    doc, _ = read_toml(PAPER_ARM_FILE)
-    return [link["mass_kg"] for link in doc["links"]], [link["length_m"] for link in doc["links"]]
-
-
 def case_torque_panel(case, move_time_s=None):
     """Sliders for link masses and lengths, payload and move time; the torque plots follow.
 
@@ -154,7 +148,7 @@ def case_torque_panel(case, move_time_s=None):
     True
     """
     case = _check_case(case)
-    masses, lengths = _paper_defaults()
+    masses, lengths = paper_arm_parameters(paper_arm())
     if move_time_s is None:
         table = paper_case(case)
         move_time_s = round(table.case_span[1] - table.case_span[0], 2)

@@ -81,3 +81,17 @@ def paper_arm(masses=None, lengths=None, payload=0.0, gravity=9.81):
         links.append(Link(**dh, theta=0, mass=mass, com=com, inertia=inertia, name=f"paper_arm: link {i}"))
     robot = Manipulator(links, gravity=(0, 0, -gravity))
     return robot.with_payload(payload) if payload else robot
+
+
+def paper_arm_parameters(robot):
+    """The masses m_1..m_4 (kg) and lengths l_1..l_4 (m) a :func:`paper_arm` robot was built from.
+
+    l_1 is the column height d_1, l_2..l_4 the DH a_i (see the module docstring). A payload
+    added with ``with_payload`` is counted in m_4.
+
+    Examples
+    --------
+    >>> paper_arm_parameters(paper_arm())
+    ([8.0, 5.0, 3.0, 1.5], [0.4, 0.4, 0.35, 0.15])
+    """
+    return [link.mass for link in robot.links], [robot.links[0].d] + [link.a for link in robot.links[1:]]

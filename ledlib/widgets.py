@@ -18,7 +18,7 @@ import numpy as np
 from . import plots
 from .errors import LedlibError
 from .inertia import pseudo_inertia, rod
-from .paper import paper_arm
+from .paper import paper_arm, paper_arm_parameters
 
 
 # -- compute -------------------------------------------------------------------------------
@@ -367,7 +367,7 @@ def coefficients_panel(q, qd, masses=None, lengths=None, payload=0.0):
     q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
     defaults = paper_arm()
     masses = [link.mass for link in defaults.links] if masses is None else list(masses)
-    lengths = _paper_lengths(defaults) if lengths is None else list(lengths)
+    lengths = paper_arm_parameters(defaults)[1] if lengths is None else list(lengths)
     controls = {f"m{j}": slider(f"m{j}", float(v), 0.0, 20.0, 0.1, "kg") for j, v in enumerate(masses, start=1)}
     controls |= {f"l{j}": slider(f"l{j}", float(v), 0.05, 1.5, 0.01, "m") for j, v in enumerate(lengths, start=1)}
     controls["payload"] = slider("payload", float(payload), 0.0, 10.0, 0.1, "kg")
@@ -385,10 +385,6 @@ def coefficients_panel(q, qd, masses=None, lengths=None, payload=0.0):
 
     return Panel(controls, compute, render, columns=3, title="paper arm: masses, lengths, payload")
 
-
-def _paper_lengths(robot):
-    """l_1..l_4 of a :func:`paper_arm` robot: d_1 for the column, a_i for the others."""
-    return [robot.links[0].d] + [link.a for link in robot.links[1:]]
 
 
 def _figure_coefficients(result):
