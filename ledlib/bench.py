@@ -12,9 +12,9 @@ import time
 import numpy as np
 import pandas as pd
 
-from .paper import paper_arm, paper_arm_parameters
-from .robot import Link, Manipulator
-from .symbolic import paper_arm_numeric
+from .model.link import Link
+from .model.manipulator import Manipulator
+from .paper.arm import paper_arm, paper_arm_numeric, paper_arm_parameters
 
 
 def best_time(function, repeat=3):
@@ -92,7 +92,7 @@ def cost_by_joints(joint_counts=(1, 2, 4, 6, 8), samples=2000, repeat=3):
 def _pinocchio_loop(robot, q, qd, qdd):
     """A function running pinocchio's rnea sample by sample, or None without pinocchio."""
     try:
-        from .pinocchio_bridge import pinocchio_inverse_dynamics, to_pinocchio
+        from .dynamics.pinocchio_bridge import pinocchio_inverse_dynamics, to_pinocchio
         model = to_pinocchio(robot)
     except ImportError:
         return None
@@ -143,18 +143,3 @@ def benchmark(samples=100_000, repeat=3):
 
 def add_arguments(parser):
     """Options of ``python -m ledlib bench``."""
-    parser.add_argument("--samples", type=int, default=100_000, help="samples per timed call (default 100000)")
-    parser.add_argument("--repeat", type=int, default=3, help="best of this many calls (default 3)")
-
-
-def run(args):
-    """Print the benchmark table; returns the exit status."""
-    if args.samples < 1 or args.repeat < 1:
-        from .errors import LedlibError
-        raise LedlibError(f"bench: --samples and --repeat must be >= 1, got {args.samples} and {args.repeat}")
-    table = benchmark(args.samples, args.repeat)
-    print(f"inverse dynamics of the paper arm, {args.samples} samples, best of {args.repeat}; "
-          f"ratios to the first row")
-    print(table.to_string(index=False, formatters={
-        "us_per_sample": "{:.3f}".format, "ratio_to_reference": "{:.3f}".format, "max_rel_diff": "{:.1e}".format}))
-    return 0

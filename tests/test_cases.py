@@ -11,7 +11,7 @@ import pytest
 from ledlib import LedlibError, paper_arm
 from ledlib.__main__ import main
 from ledlib.cases import CSV_COLUMNS, build_case, min_clearance, nearest_point, summary, torque_stats, write_csv
-from ledlib.data import resolve
+from ledlib.files import resolve
 
 CASE_IDS = ("1", "2", "direct")
 
@@ -121,13 +121,13 @@ def test_move_time_and_stats(tables):
 
 
 def test_atomic_csv_write_leaves_nothing_on_error(tables, tmp_path, monkeypatch):
-    import ledlib.cases
+    import ledlib.cases.report
 
     def broken_savetxt(handle, rows, **kwargs):
         handle.write("t_s,q1\n0,")
         raise OSError("disk full (simulated)")
 
-    monkeypatch.setattr(ledlib.cases.np, "savetxt", broken_savetxt)
+    monkeypatch.setattr(ledlib.cases.report.np, "savetxt", broken_savetxt)
     target = tmp_path / "out.csv"
     with pytest.raises(OSError, match="disk full"):
         write_csv(tables["1"], target)
@@ -136,7 +136,7 @@ def test_atomic_csv_write_leaves_nothing_on_error(tables, tmp_path, monkeypatch)
 
 def test_atomic_csv_write_keeps_an_old_file_on_a_write_error(tables, tmp_path, monkeypatch):
     """The write itself fails after some rows: the old file is intact and no temp file is left."""
-    import ledlib.cases
+    import ledlib.cases.report
 
     real_savetxt = np.savetxt
     written = {}
@@ -147,7 +147,7 @@ def test_atomic_csv_write_keeps_an_old_file_on_a_write_error(tables, tmp_path, m
         written["bytes"] = handle.tell()
         raise OSError("disk full (simulated)")
 
-    monkeypatch.setattr(ledlib.cases.np, "savetxt", savetxt_then_fail)
+    monkeypatch.setattr(ledlib.cases.report.np, "savetxt", savetxt_then_fail)
     target = tmp_path / "out.csv"
     target.write_text("old\n")
     with pytest.raises(OSError, match="disk full"):
@@ -219,7 +219,7 @@ def test_summary_is_printed(capsys):
 
 
 def test_widget_compute_render_and_panel():
-    from ledlib.case_widgets import case_response, case_torque_panel, render_response
+    from ledlib.ui.case_panels import case_response, case_torque_panel, render_response
 
     base = case_response("1", 8, 5, 3, 1.5, 0.4, 0.4, 0.35, 0.15)
     heavy = case_response("1", 8, 5, 3, 1.5, 0.4, 0.4, 0.35, 0.15, payload_kg=2.0)
@@ -339,7 +339,7 @@ def test_short_move_time_is_flagged(capsys):
     assert "exceeds the workcell limit of 2 m/s²" in out
     assert main(["case", "1", "--move-time", "0.6"]) == 0  # 0.3 s per leg, below min_segment_s = 0.5 s
     assert "segment 7->P lasts 0.30 s" in capsys.readouterr().out
-    from ledlib.case_widgets import case_response, render_response
+    from ledlib.ui.case_panels import case_response, render_response
 
     text = render_response(case_response("1", 8, 5, 3, 1.5, 0.4, 0.4, 0.35, 0.15, move_time_s=1.0))[0]
     assert "WARNING: peak tool speed" in text and "exceeds the workcell limit of 0.5 m/s" in text
@@ -383,7 +383,7 @@ def test_nearest_point_is_on_the_current_segment(tables):
 
 
 def test_unknown_case_in_the_widget_is_a_ledlib_error():
-    from ledlib.case_widgets import case_response, case_torque_panel
+    from ledlib.ui.case_panels import case_response, case_torque_panel
 
     with pytest.raises(LedlibError, match="unknown case '3'"):
         case_response("3", 8, 5, 3, 1.5, 0.4, 0.4, 0.35, 0.15)

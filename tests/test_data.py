@@ -1,4 +1,4 @@
-"""ledlib.data: robot TOML files that load, and what they load into.
+"""ledlib.model.robot_file and ledlib.files: robot TOML files that load, and what they load into.
 
 (Files that must not load are in ``test_validation.py``.)
 """
@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 
 from ledlib import load_robot, paper_arm
-from ledlib.data import DATA_DIR, read_toml, resolve, robot_from_dict
+from ledlib.files import DATA_DIR, read_toml, resolve
+from ledlib.model.robot_file import robot_from_dict
 
 PAPER_FILE = "data/robots/paper_arm.toml"
 

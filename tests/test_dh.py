@@ -1,4 +1,4 @@
-"""ledlib.dh: standard DH transforms, forward kinematics and rigid inverses.
+"""ledlib.dynamics.dh: standard DH transforms, forward kinematics and rigid inverses.
 
 Expected values are explicit products ``Rot_z(θ) · Trans_z(d) · Trans_x(a) · Rot_x(α)``
 built here from elementary matrices, and hand geometry.
@@ -6,7 +6,7 @@ built here from elementary matrices, and hand geometry.
 
 import numpy as np
 
-from ledlib.dh import Q_PRISMATIC, Q_REVOLUTE, dh_matrix
+from ledlib.dynamics.dh import Q_PRISMATIC, Q_REVOLUTE, dh_matrix
 
 
 def rot_z(t):

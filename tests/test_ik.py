@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from ledlib import LedlibError, paper_arm
-from ledlib.ik import arm_geometry, solve_locked, solve_oriented, tool_pitch
+from ledlib.paper.ik import arm_geometry, solve_locked, solve_oriented, tool_pitch
 
 ROBOT = paper_arm()
 RNG = np.random.default_rng(4)

@@ -1,4 +1,4 @@
-"""ledlib.inertia: pseudo-inertia J = ∫ r rᵀ dm, its inverse, link shapes and the physical check.
+"""ledlib.model.inertia: pseudo-inertia J = ∫ r rᵀ dm, its inverse, link shapes and the physical check.
 
 Expected values come from the definition (sums over point masses), from the paper's eq 33
 (slender rod) and from textbook formulas for boxes and tubes — never from ledlib itself.
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from ledlib.inertia import (
+from ledlib.model.inertia import (
     box_section,
     consistency_problems,
     is_symbolic,

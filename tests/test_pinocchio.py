@@ -12,8 +12,8 @@ import pytest
 from strategies import assert_close_rel, random_robot, random_states, relative_error
 
 from ledlib import Link, Manipulator, paper_arm
-from ledlib.pinocchio_bridge import pinocchio_inertia_matrix, pinocchio_inverse_dynamics
-from ledlib.pinocchio_bridge import to_pinocchio as pinocchio_model
+from ledlib.dynamics.pinocchio_bridge import pinocchio_inertia_matrix, pinocchio_inverse_dynamics
+from ledlib.dynamics.pinocchio_bridge import to_pinocchio as pinocchio_model
 
 ROBOTS, SAMPLES, RTOL = 30, 20, 1e-9
 

@@ -1,10 +1,11 @@
-"""ledlib.plots: each function draws the given arrays, and says clearly what it cannot draw."""
+"""ledlib.viz: each function draws the given arrays, and says clearly what it cannot draw."""
 
 import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
-from ledlib import LedlibError, paper_arm, plots
+from ledlib import LedlibError, paper_arm
+from ledlib.viz import arm, matrices, series
 
 Q = np.radians([30.0, 40.0, -70.0, 20.0])
 
@@ -21,7 +22,7 @@ def axes(projection=None):
 @pytest.mark.parametrize(("view", "dims"), [("side", (0, 2)), ("top", (0, 1))])
 def test_draw_arm_2d_projects_the_frame_origins(frames, view, dims):
     ax = axes()
-    line = plots.draw_arm(ax, frames, view=view)
+    line = arm.draw_arm(ax, frames, view=view)
     np.testing.assert_allclose(line.get_xydata(), frames[:, :3, 3][:, dims])
     assert ax.get_xlabel() == f"{'xyz'[dims[0]]}$_0$ (m)"
     assert [t.get_text() for t in ax.texts] == [f" {i}" for i in range(5)]
@@ -29,25 +30,25 @@ def test_draw_arm_2d_projects_the_frame_origins(frames, view, dims):
 
 def test_draw_arm_3d(frames):
     ax = axes("3d")
-    line = plots.draw_arm(ax, frames, view="3d")
+    line = arm.draw_arm(ax, frames, view="3d")
     x, y, z = line.get_data_3d()
     np.testing.assert_allclose(np.stack([x, y, z], axis=1), frames[:, :3, 3])
 
 
 def test_draw_arm_frame_axes_draw_three_segments_per_frame(frames):
     ax = axes()
-    plots.draw_arm(ax, frames, view="side", annotate=False)
+    arm.draw_arm(ax, frames, view="side", annotate=False)
     plain = len(ax.lines)
     ax = axes()
-    plots.draw_arm(ax, frames, view="side", frame_axes=0.05, annotate=False)
+    arm.draw_arm(ax, frames, view="side", frame_axes=0.05, annotate=False)
     assert len(ax.lines) == plain + 3 * len(frames)
     assert not ax.texts
 
 
 def test_draw_arm_several_poses_on_one_axes(frames):
     ax = axes()
-    plots.draw_arm(ax, frames, label="a", alpha=0.3)
-    plots.draw_arm(ax, paper_arm().fkine(np.zeros(4)), color="C1", label="b")
+    arm.draw_arm(ax, frames, label="a", alpha=0.3)
+    arm.draw_arm(ax, paper_arm().fkine(np.zeros(4)), color="C1", label="b")
     ax.legend()
     assert [t.get_text() for t in ax.get_legend().get_texts()] == ["a", "b"]
 
@@ -59,18 +60,18 @@ def test_draw_arm_several_poses_on_one_axes(frames):
 ])
 def test_draw_arm_rejects_bad_views(frames, view, projection, message):
     with pytest.raises(LedlibError, match=message):
-        plots.draw_arm(axes(projection), frames, view=view)
+        arm.draw_arm(axes(projection), frames, view=view)
 
 
 def test_draw_arm_rejects_bad_frames():
     with pytest.raises(LedlibError, match=r"frames has shape \(4, 4\)"):
-        plots.draw_arm(axes(), np.eye(4))
+        arm.draw_arm(axes(), np.eye(4))
 
 
 def test_show_matrix_writes_every_value_without_negative_zero():
     ax = axes()
     M = np.array([[1.5, -0.0], [0.0, -2.25]])
-    image = plots.show_matrix(ax, M, labels=["q1", "q2"], fmt="{:.2f}", title="D", unit="kg·m²")
+    image = matrices.show_matrix(ax, M, labels=["q1", "q2"], fmt="{:.2f}", title="D", unit="kg·m²")
     assert [t.get_text() for t in ax.texts] == ["1.50", "0.00", "0.00", "-2.25"]
     assert image.get_clim() == (-2.25, 2.25)
     assert [t.get_text() for t in ax.get_yticklabels()] == ["q1", "q2"]
@@ -79,44 +80,44 @@ def test_show_matrix_writes_every_value_without_negative_zero():
 
 def test_rounding_residue_is_written_as_zero():
     ax = axes()
-    plots.show_matrix(ax, [[1.5, 5.2e-17], [-1.4e-17, 0.4]])
+    matrices.show_matrix(ax, [[1.5, 5.2e-17], [-1.4e-17, 0.4]])
     assert [t.get_text() for t in ax.texts] == ["1.5", "0", "0", "0.4"]
     ax = axes()
-    plots.show_vector(ax, [-3e-17, 31.0])
+    matrices.show_vector(ax, [-3e-17, 31.0])
     assert [t.get_text() for t in ax.texts] == ["0", "31"]
 
 
 def test_show_matrix_rectangular_and_separate_labels():
     ax = axes()
-    plots.show_matrix(ax, np.ones((2, 3)), labels=(["a", "b"], ["x", "y", "z"]))
+    matrices.show_matrix(ax, np.ones((2, 3)), labels=(["a", "b"], ["x", "y", "z"]))
     assert [t.get_text() for t in ax.get_xticklabels()] == ["x", "y", "z"]
     assert [t.get_text() for t in ax.get_yticklabels()] == ["a", "b"]
     ax = axes()
-    plots.show_matrix(ax, np.zeros((2, 3)))  # all zero: still a valid colour scale
+    matrices.show_matrix(ax, np.zeros((2, 3)))  # all zero: still a valid colour scale
     assert [t.get_text() for t in ax.get_xticklabels()] == ["1", "2", "3"]
 
 
 def test_show_matrix_rejects_bad_input():
     with pytest.raises(LedlibError, match="expected a 2-D matrix"):
-        plots.show_matrix(axes(), np.zeros(3))
+        matrices.show_matrix(axes(), np.zeros(3))
     with pytest.raises(LedlibError, match="3 labels given for 2 entries"):
-        plots.show_matrix(axes(), np.eye(2), labels=["a", "b", "c"])
+        matrices.show_matrix(axes(), np.eye(2), labels=["a", "b", "c"])
 
 
 def test_show_vector():
     ax = axes()
-    bars = plots.show_vector(ax, [-1.0, 0.0, 2.5], labels=["1", "3", "4"], unit="N·m", title="C")
+    bars = matrices.show_vector(ax, [-1.0, 0.0, 2.5], labels=["1", "3", "4"], unit="N·m", title="C")
     assert [b.get_height() for b in bars] == [-1.0, 0.0, 2.5]
     assert [t.get_text() for t in ax.texts] == ["-1", "0", "2.5"]
     assert ax.get_ylabel() == "N·m"
     with pytest.raises(LedlibError, match="expected a 1-D array"):
-        plots.show_vector(axes(), np.eye(2))
+        matrices.show_vector(axes(), np.eye(2))
 
 
 def test_plot_cost_by_joints():
     ax = axes()
     joints = [1, 2, 4, 8]
-    lines = plots.plot_cost_by_joints(ax, joints, {"L-E": [1, 4, 16, 64], "N-E": [1, 2, 4, 8]},
+    lines = series.plot_cost_by_joints(ax, joints, {"L-E": [1, 4, 16, 64], "N-E": [1, 2, 4, 8]},
                                       fits={"L-E": (2.0, 1.0)})
     assert len(lines) == 2
     assert (ax.get_xscale(), ax.get_yscale()) == ("log", "log")
@@ -124,15 +125,15 @@ def test_plot_cost_by_joints():
     assert len(fit) == 1
     np.testing.assert_allclose(fit[0].get_ydata(), fit[0].get_xdata() ** 2)
     with pytest.raises(LedlibError, match="series 'x' has shape"):
-        plots.plot_cost_by_joints(axes(), joints, {"x": [1, 2]})
+        series.plot_cost_by_joints(axes(), joints, {"x": [1, 2]})
 
 
 def test_draw_box_section():
     ax = axes()
-    patch = plots.draw_box_section(ax, 0.10, 0.08, 0.006)
+    patch = arm.draw_box_section(ax, 0.10, 0.08, 0.006)
     vertices = patch.get_path().vertices
     assert vertices[:, 0].max() == pytest.approx(0.05)
     assert vertices[:, 1].max() == pytest.approx(0.04)
     assert "100 × 80 mm, wall 6 mm" in ax.get_title()
     with pytest.raises(LedlibError, match="wall"):
-        plots.draw_box_section(axes(), 0.1, 0.1, 0.06)
+        arm.draw_box_section(axes(), 0.1, 0.1, 0.06)

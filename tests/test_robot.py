@@ -14,7 +14,7 @@ import pytest
 import sympy as sp
 
 from ledlib import LedlibError, Link, Manipulator, paper_arm
-from ledlib.chain import NumericChain
+from ledlib.dynamics.chain import NumericChain
 
 G = 9.81
 
@@ -427,7 +427,7 @@ def test_numeric_methods_refuse_symbolic_models():
 
 def test_batches_larger_than_one_sample_block(paper):
     # ledlib works through long trajectories in blocks of samples: results must not depend on them
-    from ledlib.robot import SAMPLE_BLOCK
+    from ledlib.model.manipulator import SAMPLE_BLOCK
 
     rng = np.random.default_rng(3)
     N = SAMPLE_BLOCK + 5

@@ -7,8 +7,9 @@ import pytest
 import sympy as sp
 
 from ledlib import LedlibError, Link, Manipulator, paper_arm
-from ledlib.inertia import rod
-from ledlib.symbolic import closed_form, exact, paper_arm_numeric, paper_notation
+from ledlib.model.inertia import rod
+from ledlib.paper.arm import paper_arm_numeric
+from ledlib.symbolic import closed_form, exact, paper_notation
 
 MASSES = sp.symbols("m1:5", positive=True)
 LENGTHS = sp.symbols("l1:5", positive=True)
@@ -179,7 +180,7 @@ def test_paper_arm_numeric_is_cached_and_batched():
 
 
 def test_paper_equation_verdicts():
-    from ledlib.paper_equations import verdicts
+    from ledlib.paper.verdicts import verdicts
 
     found = {(v.eq, v.name): v for v in verdicts()}
     different = {key for key, v in found.items() if not v.equal}
@@ -199,7 +200,7 @@ def test_paper_equation_verdicts():
     assert d21.coeff(c("c_{2}") ** 2) == sp.expand(-l2**2 * (m1 + 2 * m2 / 3))
     assert "J(4,1)" in found["33", "J_i (rod)"].line
     # eqs 6-9 list each velocity pair once: the double sum of eq 3 counts it twice
-    from ledlib.paper_equations import D, h, qd, qdd
+    from ledlib.paper.equations import D, h, qd, qdd
     assert found["6", "T_1"].difference == sp.expand(
         sum(h(1, k, m) * qd(k) * qd(m) for k in range(1, 5) for m in range(k + 1, 5)))
     assert found["7", "T_2"].difference == sp.expand(
@@ -215,7 +216,7 @@ def _per_sample_robot(masses, lengths, g, s):
 
 
 def test_per_sample_parameters_over_more_than_a_block_match_numeric_robots(full):
-    from ledlib.symbolic import BLOCK
+    from ledlib.symbolic.codegen import BLOCK
 
     rng = np.random.default_rng(21)
     N = BLOCK + 57
@@ -321,7 +322,7 @@ def test_locked_numeric_model_matches_newton_euler(locked):
 # -- the paper's printed equations: details the notebook cites -----------------------------------
 @pytest.fixture(scope="module")
 def found():
-    from ledlib.paper_equations import verdicts
+    from ledlib.paper.verdicts import verdicts
 
     return {(v.eq, v.name): v for v in verdicts()}
 
@@ -364,7 +365,7 @@ def test_eq27_and_eq32_name_the_coefficient_that_is_meant(found):
 
 
 def test_eq21_five_corrections_give_the_squared_reaches(found):
-    from ledlib.paper_equations import EQ21_26, EQ21_CORRECTIONS
+    from ledlib.paper.equations import EQ21_26, EQ21_CORRECTIONS
 
     details = found["21", "D_11^*"].details
     assert sum(d.startswith(("printed ", "term ")) for d in details) == 5
@@ -391,7 +392,7 @@ def test_eq15_table_is_the_printed_one_and_the_positions_reading_lists_eq27():
     import ast
     import inspect
 
-    import ledlib.paper_equations as pe
+    import ledlib.paper.equations as pe
 
     tree = ast.parse(inspect.getsource(pe))
     writes = [node for node in ast.walk(tree) if isinstance(node, ast.Assign)

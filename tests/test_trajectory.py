@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from ledlib import LedlibError
-from ledlib.trajectory import (
+from ledlib.workcell.trajectory import (
     QUINTIC_PEAK_ACCELERATION,
     QUINTIC_PEAK_SPEED,
     cartesian_path,

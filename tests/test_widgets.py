@@ -1,11 +1,13 @@
-"""ledlib.widgets: the compute functions, and the panels built headless (no kernel)."""
+"""ledlib.ui: the compute functions, and the panels built headless (no kernel)."""
 
 import numpy as np
 import pytest
 import sympy as sp
 from matplotlib.figure import Figure
 
-from ledlib import LedlibError, Link, Manipulator, paper_arm, widgets
+from ledlib import LedlibError, Link, Manipulator, paper_arm
+from ledlib.ui import coefficient_panels, inertia_panels, kinematics_panels
+from ledlib.ui.panel import Panel, slider
 
 RNG = np.random.default_rng(7)
 
@@ -23,7 +25,7 @@ def tool_closed_form(q, lengths=(0.40, 0.40, 0.35, 0.15)):
 @pytest.mark.parametrize("seed", range(5))
 def test_arm_pose_matches_the_closed_form(seed):
     q_deg = np.random.default_rng(seed).uniform(-180, 180, 4)
-    frames, tool = widgets.arm_pose(q_deg)
+    frames, tool = kinematics_panels.arm_pose(q_deg)
     assert frames.shape == (5, 4, 4)
     np.testing.assert_allclose(tool, tool_closed_form(np.radians(q_deg)), atol=1e-12)
     np.testing.assert_allclose(frames[-1, :3, 3], tool)
@@ -31,25 +33,25 @@ def test_arm_pose_matches_the_closed_form(seed):
 
 def test_arm_pose_other_robot_and_prismatic_in_metres():
     robot = Manipulator([Link(a=0.5), Link(joint="prismatic", alpha=np.pi / 2)])
-    _, tool = widgets.arm_pose([90.0, 0.2], robot)  # 90° then slide 0.2 m
+    _, tool = kinematics_panels.arm_pose([90.0, 0.2], robot)  # 90° then slide 0.2 m
     np.testing.assert_allclose(tool, [0.0, 0.5, 0.2], atol=1e-12)
 
 
 def test_arm_pose_rejects_wrong_length():
     with pytest.raises(LedlibError, match=r"q_deg has shape \(3,\): expected \(4,\)"):
-        widgets.arm_pose([0, 0, 0])
+        kinematics_panels.arm_pose([0, 0, 0])
 
 
 def test_rod_link_inertia_is_eq_33_with_the_corrected_entry():
     m, l = sp.symbols("m l", positive=True)
-    J = widgets.rod_link_inertia(m, l)
+    J = inertia_panels.rod_link_inertia(m, l)
     eq33 = sp.Matrix([[m * l**2 / 3, 0, 0, -m * l / 2], [0, 0, 0, 0], [0, 0, 0, 0], [-m * l / 2, 0, 0, m]])
     assert sp.simplify(J - eq33) == sp.zeros(4, 4)
-    np.testing.assert_allclose(widgets.rod_link_inertia(3.0, 0.5), np.array(eq33.subs({m: 3.0, l: 0.5}), float))
+    np.testing.assert_allclose(inertia_panels.rod_link_inertia(3.0, 0.5), np.array(eq33.subs({m: 3.0, l: 0.5}), float))
 
 
 def test_rod_link_inertia_along_other_axes():
-    J = widgets.rod_link_inertia(2.0, 1.0, axis="+z")
+    J = inertia_panels.rod_link_inertia(2.0, 1.0, axis="+z")
     assert J[2, 2] == pytest.approx(2.0 / 3) and J[2, 3] == pytest.approx(1.0)
     assert J[0, 0] == J[1, 1] == 0.0
 
@@ -57,7 +59,7 @@ def test_rod_link_inertia_along_other_axes():
 def test_arm_coefficients_are_the_robot_methods():
     q, qd = RNG.uniform(-np.pi, np.pi, 4), RNG.uniform(-2, 2, 4)
     masses, lengths = (6.0, 4.0, 2.0, 1.0), (0.5, 0.45, 0.3, 0.1)
-    result = widgets.arm_coefficients(q, qd, masses, lengths, payload=1.5)
+    result = coefficient_panels.arm_coefficients(q, qd, masses, lengths, payload=1.5)
     robot = paper_arm(masses=masses, lengths=lengths, payload=1.5)
     np.testing.assert_allclose(result["D"], robot.inertia_matrix(q))
     np.testing.assert_allclose(result["h"], robot.velocity_terms(q, qd))
@@ -67,7 +69,7 @@ def test_arm_coefficients_are_the_robot_methods():
 
 def test_arm_coefficients_payload_adds_inertia_and_gravity():
     q, qd = np.radians([10.0, 20.0, -30.0, 15.0]), np.zeros(4)
-    bare, loaded = widgets.arm_coefficients(q, qd), widgets.arm_coefficients(q, qd, payload=2.0)
+    bare, loaded = coefficient_panels.arm_coefficients(q, qd), coefficient_panels.arm_coefficients(q, qd, payload=2.0)
     assert np.all(np.linalg.eigvalsh(loaded["D"] - bare["D"]) >= -1e-12)
     assert np.all(loaded["C"][1:] > bare["C"][1:])
     np.testing.assert_allclose(bare["h"], 0.0, atol=1e-12)  # at rest there are no velocity terms
@@ -75,10 +77,10 @@ def test_arm_coefficients_payload_adds_inertia_and_gravity():
 
 # -- panels ---------------------------------------------------------------------------------
 def test_slider():
-    s = widgets.slider("q1", 10.0, -180.0, 180.0, 1.0, "°")
+    s = slider("q1", 10.0, -180.0, 180.0, 1.0, "°")
     assert (s.description, s.value, s.min, s.max, s.continuous_update) == ("q1 (°)", 10.0, -180.0, 180.0, False)
     with pytest.raises(LedlibError, match=r"value 30.0 kg is outside \[0.0, 20.0\]"):
-        widgets.slider("m", 30.0, 0.0, 20.0, 0.1, "kg")
+        slider("m", 30.0, 0.0, 20.0, 0.1, "kg")
 
 
 def test_panel_runs_its_callback_once_with_the_defaults_then_on_every_change():
@@ -89,7 +91,7 @@ def test_panel_runs_its_callback_once_with_the_defaults_then_on_every_change():
         return a + b
 
     fig = Figure()
-    panel = widgets.Panel({"a": widgets.slider("a", 1.0, 0.0, 5.0, 0.5), "b": widgets.slider("b", 2.0, 0.0, 5.0, 0.5)},
+    panel = Panel({"a": slider("a", 1.0, 0.0, 5.0, 0.5), "b": slider("b", 2.0, 0.0, 5.0, 0.5)},
                           compute, lambda r: (f"sum {r}", [fig]), columns=2, title="demo")
     assert calls == [(1.0, 2.0)]
     assert (panel.result, panel.text, panel.figures) == (3.0, "sum 3.0", [fig])
@@ -100,7 +102,7 @@ def test_panel_runs_its_callback_once_with_the_defaults_then_on_every_change():
 
 
 def test_joint_angles_panel():
-    panel = widgets.joint_angles_panel(q_deg=(0.0, 30.0, -60.0, 30.0))
+    panel = kinematics_panels.joint_angles_panel(q_deg=(0.0, 30.0, -60.0, 30.0))
     assert list(panel.controls) == ["q1", "q2", "q3", "q4"]
     assert all(c.continuous_update is False for c in panel.controls.values())
     _, tool = panel.result
@@ -115,38 +117,38 @@ def test_joint_angles_panel():
 
 def test_joint_angles_panel_3d_and_locked_robot():
     locked = paper_arm().lock(2, at=0.3)
-    panel = widgets.joint_angles_panel(locked, q_deg=(0.0, 0.0, 0.0), views=("3d",))
+    panel = kinematics_panels.joint_angles_panel(locked, q_deg=(0.0, 0.0, 0.0), views=("3d",))
     assert list(panel.controls) == ["q1", "q3", "q4"]  # joints keep their numbers
     assert panel.figures[0].axes[0].name == "3d"
 
 
 def test_joint_angles_panel_rejects_bad_input():
     with pytest.raises(LedlibError, match="3 angles given for 4 joints"):
-        widgets.joint_angles_panel(q_deg=(0.0, 0.0, 0.0))
+        kinematics_panels.joint_angles_panel(q_deg=(0.0, 0.0, 0.0))
     with pytest.raises(LedlibError, match="revolute joints only"):
-        widgets.joint_angles_panel(Manipulator([Link(joint="prismatic")]), q_deg=(0.0,))
+        kinematics_panels.joint_angles_panel(Manipulator([Link(joint="prismatic")]), q_deg=(0.0,))
 
 
 def test_link_inertia_panel():
-    panel = widgets.link_inertia_panel(mass=5.0, length=0.4)
-    np.testing.assert_allclose(panel.result, widgets.rod_link_inertia(5.0, 0.4))
+    panel = inertia_panels.link_inertia_panel(mass=5.0, length=0.4)
+    np.testing.assert_allclose(panel.result, inertia_panels.rod_link_inertia(5.0, 0.4))
     panel.controls["length"].value = 0.8
-    np.testing.assert_allclose(panel.result, widgets.rod_link_inertia(5.0, 0.8))
+    np.testing.assert_allclose(panel.result, inertia_panels.rod_link_inertia(5.0, 0.8))
     assert panel.result[0, 0] == pytest.approx(5.0 * 0.8**2 / 3)
     assert "-0.0000" not in panel.text and panel.text.startswith("J_i (kg·m², kg·m, kg) =")
 
 
 def test_coefficients_panel():
     q, qd = np.radians([30.0, 40.0, -70.0, 20.0]), np.array([0.5, -0.8, 1.2, 0.6])
-    panel = widgets.coefficients_panel(q, qd)
+    panel = coefficient_panels.coefficients_panel(q, qd)
     assert list(panel.controls) == ["m1", "m2", "m3", "m4", "l1", "l2", "l3", "l4", "payload"]
     assert all(c.continuous_update is False for c in panel.controls.values())
-    expected = widgets.arm_coefficients(q, qd)
+    expected = coefficient_panels.arm_coefficients(q, qd)
     for key in "DhC":
         np.testing.assert_allclose(panel.result[key], expected[key])
     panel.controls["payload"].value = 3.0
     panel.controls["l3"].value = 0.5
-    expected = widgets.arm_coefficients(q, qd, lengths=(0.40, 0.40, 0.5, 0.15), payload=3.0)
+    expected = coefficient_panels.arm_coefficients(q, qd, lengths=(0.40, 0.40, 0.5, 0.15), payload=3.0)
     for key in "DhC":
         np.testing.assert_allclose(panel.result[key], expected[key])
     assert "C is gravity" in panel.text

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from ledlib import LedlibError, paper_arm
-from ledlib.data import resolve
+from ledlib.files import resolve
 from ledlib.workcell import Obstacle, clearance, link_segments, load_workcell, segment_distance
 
 WORKCELL = resolve("data/workcell.toml")

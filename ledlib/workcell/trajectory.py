@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import LedlibError
+from ..errors import LedlibError
 
 #: Peak |ds/dτ| and |d²s/dτ²| of the quintic law.
 QUINTIC_PEAK_SPEED = 15.0 / 8.0

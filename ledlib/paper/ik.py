@@ -26,7 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import LedlibError
+from ..errors import LedlibError
 
 
 @dataclass(frozen=True)

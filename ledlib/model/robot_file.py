@@ -22,16 +22,13 @@ physical consistency. Every error names the file, the link and the field.
 """
 
 import math
-import tomllib
 import warnings
-from pathlib import Path
 
-from .errors import LedlibError
+from ..errors import LedlibError
+from ..files import read_toml
 from .inertia import box_section, rod
-from .robot import Link, Manipulator
-
-#: The project's ``data/`` folder (ledlib is installed in place with ``pip install -e .``).
-DATA_DIR = Path(__file__).resolve().parent.parent / "data"
+from .link import Link
+from .manipulator import Manipulator
 
 _DH = ("joint", "a_m", "alpha_deg", "d_m", "theta_deg", "shape")
 _SHAPES = {
@@ -42,33 +39,6 @@ _SHAPES = {
 _OPTIONAL = ("name", "physical_check", "note")
 #: Link's field names in its messages -> the file's keys.
 _FILE_KEYS = {"mass": "mass_kg", "com": "com_m", "inertia": "inertia_kg_m2"}
-
-
-def resolve(path):
-    """A data path as given, or, if relative and absent, relative to the project root.
-
-    So ``"data/robots/paper_arm.toml"`` works from the repository root and from
-    ``notebooks/`` alike.
-
-    >>> resolve("data/robots/paper_arm.toml").is_file()
-    True
-    """
-    path = Path(path)
-    if not path.is_absolute() and not path.exists() and (DATA_DIR.parent / path).exists():
-        return DATA_DIR.parent / path
-    return path
-
-
-def read_toml(path):
-    """Parse a TOML file; a missing or malformed file is a :class:`LedlibError` naming it."""
-    path = resolve(path)
-    try:
-        with open(path, "rb") as handle:
-            return tomllib.load(handle), path
-    except FileNotFoundError:
-        raise LedlibError(f"{path}: file not found") from None
-    except tomllib.TOMLDecodeError as err:
-        raise LedlibError(f"{path}: not valid TOML: {err}") from None
 
 
 def _number(entry, key, where):

@@ -1,7 +1,7 @@
 """Standard Denavit–Hartenberg link transforms A_i and the paper's derivative matrices Q_j.
 
 ``A_i = Rot_z(θ_i) · Trans_z(d_i) · Trans_x(a_i) · Rot_x(α_i)``; frame i sits at the distal
-end of link i; ``T_0^i = A_1 ⋯ A_i`` is built by :meth:`ledlib.chain.NumericChain.frames`
+end of link i; ``T_0^i = A_1 ⋯ A_i`` is built by :meth:`ledlib.dynamics.chain.NumericChain.frames`
 (``Manipulator.fkine``). :func:`dh_matrix` is batched: its arguments broadcast.
 """
 

@@ -14,12 +14,16 @@ flange and the tool are lumped into link 4: its mass is the sum and its length r
 tool point. ``data/robots/paper_arm.toml`` holds the default numbers and where they come from.
 """
 
+import functools
+
 import sympy as sp
 
-from .data import DATA_DIR, read_toml
-from .errors import LedlibError
-from .inertia import rod
-from .robot import Link, Manipulator
+from ..errors import LedlibError
+from ..files import DATA_DIR, read_toml
+from ..model.inertia import rod
+from ..model.link import Link
+from ..model.manipulator import Manipulator
+from ..symbolic import closed_form
 
 PAPER_ARM_FILE = DATA_DIR / "robots" / "paper_arm.toml"
 
@@ -95,3 +99,28 @@ def paper_arm_parameters(robot):
     ([8.0, 5.0, 3.0, 1.5], [0.4, 0.4, 0.35, 0.15])
     """
     return [link.mass for link in robot.links], [robot.links[0].d] + [link.a for link in robot.links[1:]]
+
+
+@functools.cache
+def paper_arm_numeric():
+    """The compiled numeric closed form of the paper's arm, symbolic in m_i, l_i and g (cached).
+
+    For ``python -m ledlib bench``: the returned :class:`NumericClosedForm` takes keyword
+    parameters ``g`` (m/s²), ``l1..l4`` (m) and ``m1..m4`` (kg); l1 and m1 may be left out, as
+    they do not enter the dynamics (link 1 is a rod on the vertical axis of joint 1).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> f = paper_arm_numeric()
+    >>> f.parameters
+    ('g', 'l1', 'l2', 'l3', 'l4', 'm1', 'm2', 'm3', 'm4')
+    >>> T = f.inverse_dynamics(np.zeros(4), np.zeros(4), np.zeros(4),
+    ...                        g=9.81, l2=0.4, l3=0.35, l4=0.15, m2=4.0, m3=3.0, m4=1.5)
+    >>> T.round(3).tolist()   # N·m, arm stretched out horizontally
+    [0.0, 36.91, 11.404, 1.104]
+    """
+    masses = sp.symbols("m1:5", positive=True)
+    lengths = sp.symbols("l1:5", positive=True)
+    g = sp.Symbol("g", positive=True)
+    return closed_form(paper_arm(masses=masses, lengths=lengths, gravity=g)).numeric()

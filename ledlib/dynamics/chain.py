@@ -1,18 +1,18 @@
 """A Manipulator turned into numeric arrays, and the checking of joint-space inputs.
 
-Kept apart from :mod:`ledlib.robot` so the model stays plain data (symbolic or numeric) and
-the numeric kernels (:mod:`ledlib.lagrange_euler`, :mod:`ledlib.newton_euler`) share one
+Kept apart from :mod:`ledlib.model` so the model stays plain data (symbolic or numeric) and
+the numeric kernels (:mod:`ledlib.dynamics.lagrange_euler`, :mod:`ledlib.dynamics.newton_euler`) share one
 validated, precomputed form of it.
 """
 
 import numpy as np
 
+from ..errors import LedlibError
 from .dh import Q_PRISMATIC, Q_REVOLUTE, dh_matrix
-from .errors import LedlibError
 
 
 class NumericChain:
-    """Float arrays of a numeric :class:`~ledlib.robot.Manipulator`.
+    """Float arrays of a numeric :class:`~ledlib.model.manipulator.Manipulator`.
 
     Attributes
     ----------

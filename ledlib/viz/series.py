@@ -1,121 +1,13 @@
-"""Figures of the section-5 cases (notebooks 05 and 06): they draw given arrays on given Axes.
-
-Nothing here computes kinematics or dynamics: pass the arrays of a
-:class:`ledlib.cases.CaseTable` (or any arrays of the same shapes) and the Axes from
-``plt.subplots`` or ``matplotlib.figure.Figure``. Joints are labelled from 1; column j−1 of
-an (N, 4) array is joint j. Each function returns what it drew so a caller can restyle it.
+"""Time series of joint quantities, clearance and costs: one panel per joint, shaded locked spans.
 """
 
 import numpy as np
 
-from .errors import LedlibError
+from ..errors import LedlibError
 
 JOINT_COLORS = ("C0", "C1", "C2", "C3")
 PART_STYLES = {"total T": dict(color="k", lw=1.8), "inertial D q̈": dict(color="C0", ls="--"),
                "velocity h": dict(color="C1", ls=":"), "gravity C": dict(color="C2", ls="-.")}
-
-
-def stadium(a, b, radius, n=24):
-    """Outline of a 2-D capsule (segment a–b swollen by ``radius``): the projection of a capsule.
-
-    Parameters
-    ----------
-    a, b : array_like, (2,)
-        Segment ends, m.
-    radius : float
-        m.
-    n : int
-        Points per half circle.
-
-    Returns
-    -------
-    numpy.ndarray, (2 n + 1, 2)
-        Closed polygon, m.
-
-    Examples
-    --------
-    >>> outline = stadium([0, 0], [1, 0], 0.5)
-    >>> outline.shape, round(float(outline[:, 1].max()), 3)
-    ((49, 2), 0.5)
-    """
-    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
-    d = b - a
-    angle = np.arctan2(d[1], d[0]) if np.linalg.norm(d) > 0 else 0.0
-    up = np.linspace(angle + np.pi / 2, angle + 3 * np.pi / 2, n)
-    down = up + np.pi
-    ring = np.vstack([a + radius * np.column_stack([np.cos(up), np.sin(up)]),
-                      b + radius * np.column_stack([np.cos(down), np.sin(down)])])
-    return np.vstack([ring, ring[:1]])
-
-
-def draw_workcell(ax_top, ax_side, points, obstacle, paths=None, arms=None, point_names=None):
-    """Top (x–y) and side (x–z) views of the workcell: points, obstacle, tool paths, arm poses.
-
-    Parameters
-    ----------
-    ax_top, ax_side : matplotlib.axes.Axes
-        Either may be None to skip that view.
-    points : dict of str to array_like (3,)
-        Named points, m.
-    obstacle : ledlib.workcell.Obstacle
-        Drawn as the projection of its capsule.
-    paths : dict of str to array_like (N, 3), optional
-        Label → tool path, m.
-    arms : dict of str to tuple (array_like (L + 1, 3), float or array_like (L,))
-        Label → (frame origins of one pose, m; link radii, m): each link is drawn as the
-        projection of its capsule, or as a thin line where the radius is 0.
-    point_names : sequence of str, optional
-        Which points to label (all by default).
-
-    Returns
-    -------
-    list of matplotlib.lines.Line2D
-        The path lines of the top view (or side view if there is no top view).
-
-    Examples
-    --------
-    >>> from matplotlib.figure import Figure
-    >>> from ledlib.workcell import load_workcell
-    >>> cell = load_workcell()
-    >>> fig = Figure(); top, side = fig.subplots(1, 2)
-    >>> lines = draw_workcell(top, side, cell.points, cell.obstacle, paths={"7-9": cell.xyz(["7", "9"])})
-    >>> len(lines), top.get_xlabel()
-    (1, 'x (m)')
-    """
-    paths = paths or {}
-    arms = arms or {}
-    names = list(points) if point_names is None else list(point_names)
-    drawn = []
-    for ax, (i, j), view in ((ax_top, (0, 1), "top view (looking down)"), (ax_side, (0, 2), "side view (x–z)")):
-        if ax is None:
-            continue
-        outline = stadium(np.take(obstacle.start, [i, j]), np.take(obstacle.end, [i, j]), obstacle.radius)
-        ax.fill(outline[:, 0], outline[:, 1], color="0.55", alpha=0.6, label=obstacle.name)
-        lines = []
-        for k, (label, xyz) in enumerate(paths.items()):
-            xyz = np.asarray(xyz, dtype=float)
-            lines += ax.plot(xyz[:, i], xyz[:, j], color=f"C{k}", lw=1.6, label=label)
-        for k, (label, (origins, radii)) in enumerate(arms.items()):
-            origins = np.asarray(origins, dtype=float)
-            color = f"C{k + len(paths)}"
-            radii = np.broadcast_to(np.asarray(radii, dtype=float), (len(origins) - 1,))
-            for a, b, radius in zip(origins[:-1], origins[1:], radii, strict=True):
-                if radius > 0:
-                    outline = stadium(a[[i, j]], b[[i, j]], radius)
-                    ax.fill(outline[:, 0], outline[:, 1], color=color, alpha=0.18, lw=0)
-            ax.plot(origins[:, i], origins[:, j], "o-", color=color, lw=2.0, ms=4, alpha=0.9, label=label)
-        for name in names:
-            p = np.asarray(points[name], dtype=float)
-            ax.plot(p[i], p[j], "k.", ms=6)
-            ax.annotate(name, (p[i], p[j]), textcoords="offset points", xytext=(4, 4), fontsize=9)
-        ax.plot(0, 0, "k+", ms=10)
-        ax.set_aspect("equal")
-        ax.set_xlabel("x (m)")
-        ax.set_ylabel("y (m)" if j == 1 else "z (m)")
-        ax.set_title(view)
-        ax.grid(alpha=0.3)
-        drawn = drawn or lines
-    return drawn
 
 
 def _check_series(t, values, name):
@@ -347,3 +239,55 @@ def plot_comparison(axes, names, metrics):
         ax.grid(alpha=0.3, axis="y")
     axes[0].legend(fontsize=8)
     return bars
+
+
+def plot_cost_by_joints(ax, joints, series, fits=None):
+    """Cost per sample against the number of joints, on log–log axes.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    joints : array_like of int, (k,)
+        Numbers of joints n.
+    series : dict of str to array_like (k,)
+        One curve per method, e.g. ``{"Lagrange–Euler": le_us, "Newton–Euler": ne_us}``, µs.
+    fits : dict of str to (float, float), optional
+        For some of the same keys, ``(p, c)`` of a fitted power law ``c·n^p``, drawn dashed
+        in the curve's colour and quoted in the legend.
+
+    Returns
+    -------
+    list of matplotlib.lines.Line2D
+        The measured curves, in the order of ``series``.
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> ax = Figure().add_subplot()
+    >>> lines = plot_cost_by_joints(ax, [1, 2, 4], {"L-E": [10, 40, 160]}, fits={"L-E": (2.0, 10.0)})
+    >>> len(lines), ax.get_xscale(), ax.get_legend().get_texts()[1].get_text()
+    (1, 'log', 'L-E fit ∝ n^2.00')
+    """
+    joints = np.asarray(joints, dtype=float)
+    fits = fits or {}
+    lines = []
+    for k, (name, values) in enumerate(series.items()):
+        values = np.asarray(values, dtype=float)
+        if values.shape != joints.shape:
+            raise LedlibError(f"plot_cost_by_joints: series {name!r} has shape {values.shape}, "
+                              f"joints has {joints.shape}")
+        (line,) = ax.plot(joints, values, "o-", color=f"C{k}", label=name)
+        lines.append(line)
+        if name in fits:
+            power, scale = fits[name]
+            grid = np.geomspace(joints.min(), joints.max(), 50)
+            ax.plot(grid, scale * grid**power, "--", color=f"C{k}", lw=1, label=f"{name} fit ∝ n^{power:.2f}")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xticks(joints, [f"{int(n)}" for n in joints])
+    ax.minorticks_off()
+    ax.set_xlabel("number of joints n")
+    ax.set_ylabel("time per sample (µs)")
+    ax.grid(True, which="both", lw=0.3)
+    ax.legend()
+    return lines

@@ -14,7 +14,7 @@ prismatic one ``Δ = [[0, z], [0, 0]]``. Then
     h_ikm = Σ_{j≥max(i,k,m)} Tr(U_jkm J_j U_ji^T),   h_i = Σ_k Σ_m h_ikm q̇_k q̇_m
     C_i   = −Σ_{j≥i} m_j G U_ji r̄_j,                   G = (g_x, g_y, g_z, 0)
 
-All functions take a :class:`~ledlib.chain.NumericChain` and inputs of shape (N, n) and work
+All functions take a :class:`~ledlib.dynamics.chain.NumericChain` and inputs of shape (N, n) and work
 on every sample at once (no Python loop over samples). Indices in the returned arrays are
 0-based: ``D[:, i-1, k-1]`` is D_ik.
 """

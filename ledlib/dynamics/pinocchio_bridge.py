@@ -16,7 +16,7 @@ def _pin():
 
 
 def to_pinocchio(robot):
-    """A ``pinocchio.Model`` equivalent to a numeric :class:`~ledlib.robot.Manipulator`.
+    """A ``pinocchio.Model`` equivalent to a numeric :class:`~ledlib.model.manipulator.Manipulator`.
 
     Each revolute joint becomes a ``JointModelRZ`` (prismatic: ``JointModelPZ``) placed at
     ``Rot_z(θ_i)`` (and ``Trans_z(d_i)``) after the previous link's tail

@@ -5,20 +5,20 @@ Three parts (STYLE.md point 7):
 * **compute** — :func:`case_response`, a pure function of plain numbers: it builds the case
   (:func:`ledlib.cases.paper_case`) and returns its arrays and statistics, or the error text
   when the changed arm cannot reach the route (unit-tested);
-* **plot** — :func:`render_response` draws them with :mod:`ledlib.case_plots`;
+* **plot** — :func:`render_response` draws them with :mod:`ledlib.viz.series`;
 * **panel** — :func:`case_torque_panel` wires explicit sliders (``continuous_update=False``)
-  to the two through :class:`ledlib.widgets.Panel`, which runs the callback once with the
+  to the two through :class:`ledlib.ui.panel.Panel`, which runs the callback once with the
   defaults, so a headless run (nbval, the tests) exercises it.
 """
 
 from matplotlib.figure import Figure
 
-from . import case_plots
-from .cases import CASE_TITLES, min_clearance, paper_case, tool_peaks, torque_stats
-from .errors import LedlibError
-from .paper import paper_arm, paper_arm_parameters
-from .widgets import Panel, slider
-from .workcell import CASES
+from ..cases import CASE_TITLES, min_clearance, paper_case, tool_peaks, torque_stats
+from ..errors import LedlibError
+from ..paper.arm import paper_arm, paper_arm_parameters
+from ..viz.series import plot_joint_series
+from ..workcell.cell import CASES
+from .panel import Panel, slider
 
 
 def _check_case(case):
@@ -116,7 +116,7 @@ def render_response(response):
             + "".join(f"\nWARNING: {warning}" for warning in tool["warnings"]))
     fig = Figure(figsize=(13, 3.2), layout="constrained")
     axes = fig.subplots(1, 4)
-    case_plots.plot_joint_series(
+    plot_joint_series(
         axes, response["t"], {"total T": response["T"], "inertial D q̈": response["inertial"],
                               "velocity h": response["h"], "gravity C": response["C"]},
         "torque (N·m)", spans=response["spans"], via=response["via"])
@@ -135,7 +135,7 @@ def case_torque_panel(case, move_time_s=None):
 
     Returns
     -------
-    ledlib.widgets.Panel
+    ledlib.ui.panel.Panel
         Display it by ending a cell with it; ``.result`` is the last :func:`case_response`.
 
     Examples
@@ -158,4 +158,3 @@ def case_torque_panel(case, move_time_s=None):
     controls["move_time_s"] = slider("move time 7..9", float(move_time_s), 1.0, 10.0, 0.05, "s")
     return Panel(controls, compute=lambda **values: case_response(case, **values), render=render_response,
                  columns=3, title=f"{CASE_TITLES[case]}: change the arm and watch the torques")
-

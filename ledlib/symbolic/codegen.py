@@ -1,0 +1,260 @@
+"""Fast numpy code generated from a closed form: :class:`NumericClosedForm`.
+
+Common subexpressions are eliminated once, then the code is evaluated on blocks of samples
+that stay in cache.
+"""
+
+
+import numpy as np
+import sympy as sp
+from sympy.printing.numpy import NumPyPrinter
+
+from ..errors import LedlibError
+
+#: Samples per block in the generated numpy code: temporaries of this size stay in cache.
+BLOCK = 4096
+
+
+def _compile(name, outputs, arrays, parameters):
+    """Python source for ``name(*arrays, params) -> list of outputs`` via cse, and the function."""
+    printer = NumPyPrinter({"fully_qualified_modules": True, "allow_unknown_functions": False})
+    inputs = {}
+    lines = [f"def {name}({', '.join(f'a{k}' for k in range(len(arrays)))}, p):"]
+    for k, symbols in enumerate(arrays):
+        for j, s in enumerate(symbols):
+            inputs[s] = sp.Symbol(f"a{k}_{j}")
+            lines.append(f"    a{k}_{j} = a{k}[..., {j}]")
+    for j, s in enumerate(parameters):
+        inputs[s] = sp.Symbol(f"p_{j}")
+        lines.append(f"    p_{j} = p[{j}]")
+    outputs = [sp.sympify(e).xreplace(inputs) for e in outputs]
+    temps, reduced = sp.cse(outputs, symbols=sp.numbered_symbols("x"), optimizations="basic")
+    for t, e in temps:
+        lines.append(f"    {t} = {printer.doprint(e)}")
+    lines.append(f"    return [{', '.join(printer.doprint(e) for e in reduced)}]")
+    source = "\n".join(lines)
+    namespace = {"numpy": np}
+    exec(compile(source, f"<ledlib.symbolic {name}>", "exec"), namespace)  # our own generated code
+    return namespace[name], source
+
+
+class NumericClosedForm:
+    """Vectorised numpy evaluation of a :class:`ClosedForm` (built by :meth:`ClosedForm.numeric`).
+
+    Every method takes joint arrays of shape (n,) or (N, n) — rad, rad/s, rad/s² (m, m/s, m/s²
+    for prismatic joints), columns in the order of ``cf.q``; q, q̇ and q̈ must have the same
+    shape — and the parameters as keyword arguments named like their symbols (``m1=4.0,
+    l2=0.4, g=9.81``; kg, m, m/s², rad). The code is generated once per method, on first use.
+
+    Samples. Each parameter is a number (or shape (1,)): one value for every sample; or an
+    array of shape (N,): one value per sample. With joint arrays (N, n) the N must match; with
+    joint arrays (n,) the parameter arrays set N (they must agree), the one configuration is
+    used for every sample and the result has N rows — a sweep over a parameter at one
+    configuration (as in numpy, any array parameter, even of shape (1,), gives a result with
+    sample rows). Any other shape raises :class:`~ledlib.errors.LedlibError` naming the
+    parameter, its shape and the allowed shapes.
+
+    Attributes
+    ----------
+    parameters : tuple of str
+        The keyword arguments the methods take (each needs those its coefficients contain;
+        the others are accepted and ignored).
+    n : int
+        Number of moving joints.
+
+    Examples
+    --------
+    >>> from ledlib.symbolic import closed_form
+    >>> from ledlib import paper_arm
+    >>> m, l = sp.symbols("m1:5", positive=True), sp.symbols("l1:5", positive=True)
+    >>> f = closed_form(paper_arm(masses=m, lengths=l)).numeric()
+    >>> f.parameters
+    ('l1', 'l2', 'l3', 'l4', 'm1', 'm2', 'm3', 'm4')
+    >>> values = dict(l1=0.5, l2=0.4, l3=0.35, l4=0.15, m1=5.0, m2=4.0, m3=3.0, m4=1.5)
+    >>> f.inverse_dynamics(np.zeros((5, 4)), np.zeros((5, 4)), np.zeros((5, 4)), **values).shape
+    (5, 4)
+
+    A sweep of the last link's mass (kg) at one configuration: one row per value.
+
+    >>> f.inertia_matrix(np.zeros(4), **(values | {"m4": np.array([1.0, 2.0, 3.0])}))[:, 3, 3].round(4).tolist()
+    [0.0075, 0.015, 0.0225]
+    """
+
+    def __init__(self, cf):
+        self.cf = cf
+        self.n = cf.n
+        self.parameters = tuple(s.name for s in cf.parameters)
+        self._functions = {}
+        self.sources = {}
+
+    def _outputs(self, kind):
+        cf, n = self.cf, self.n
+        if kind == "inverse_dynamics":
+            return list(cf.torque), (cf.q, cf.qd, cf.qdd)
+        if kind == "inertia_matrix":
+            return [cf.D[i, k] for i in range(n) for k in range(i, n)], (cf.q,)
+        if kind == "velocity_terms":
+            return list(cf.h), (cf.q, cf.qd)
+        return list(cf.C), (cf.q,)
+
+    def _function(self, kind):
+        """The generated function of one method and the parameter names it needs."""
+        if kind not in self._functions:
+            outputs, arrays = self._outputs(kind)
+            inputs = set().union(*arrays)
+            used = set().union(*(sp.sympify(e).free_symbols for e in outputs)) - inputs
+            used = sorted(used, key=lambda s: s.name)
+            function, self.sources[kind] = _compile(kind, outputs, arrays, used)
+            self._functions[kind] = function, tuple(s.name for s in used)
+        return self._functions[kind]
+
+    def _arrays(self, arrays, names):
+        out = []
+        for x, name in zip(arrays, names, strict=True):
+            try:
+                a = np.asarray(x, dtype=float)
+            except (TypeError, ValueError):
+                raise LedlibError(f"{name} is not an array of numbers: {x!r}") from None
+            if a.ndim not in (1, 2) or a.shape[-1] != self.n:
+                raise LedlibError(f"{name} has shape {a.shape}: expected ({self.n},) or (N, {self.n}) "
+                                  f"for a model with {self.n} moving joints")
+            out.append(a)
+        shapes = {a.shape for a in out}
+        if len(shapes) > 1:
+            given = ", ".join(f"{name} {a.shape}" for a, name in zip(out, names, strict=True))
+            raise LedlibError(f"mismatched shapes: {given}; all must be (n,) or the same (N, n)")
+        return out
+
+    def _parameters(self, kind, needed, values, batch):
+        """The needed parameter values as float arrays of shape () or (N,), and the sample shape.
+
+        ``batch`` is the joint arrays' sample shape: () for q (n,), (N,) for q (N, n). A parameter
+        may be a number, shape (1,) (one value for every sample) or shape (N,) (one per sample);
+        with q (n,), array parameters set N themselves and must agree on it.
+        """
+        missing = [p for p in needed if p not in values]
+        unknown = sorted(set(values) - set(self.parameters))
+        if missing or unknown:
+            raise LedlibError(f"{kind}: parameters missing {missing}, unknown {unknown}; this model takes "
+                              f"{list(self.parameters)}")
+        arrays = {}
+        for p in values:
+            try:
+                arrays[p] = np.asarray(values[p], dtype=float)
+            except (TypeError, ValueError):
+                raise LedlibError(f"{kind}: parameter {p}={values[p]!r} is not a number") from None
+        if batch:
+            N, source = batch[0], f"q has {batch[0]} samples"
+        else:
+            lengths = {p: a.shape[0] for p, a in arrays.items() if a.ndim == 1 and a.shape[0] != 1}
+            N = max(lengths.values(), default=1)
+            first = min((p for p, n in lengths.items() if n == N), default=None)
+            source = (f"parameter {first} has {N} values, q of shape ({self.n},) is used for each" if first
+                      else f"q of shape ({self.n},) is one configuration")
+        for p, a in arrays.items():
+            if a.shape not in ((), (1,), (N,)):
+                per_sample = f" or ({N},) (one per sample: {source})" if N != 1 else f" ({source})"
+                raise LedlibError(f"{kind}: parameter {p} has shape {a.shape}; allowed: () or (1,) (one value "
+                                  f"for all samples){per_sample}")
+        # numpy's rule: any parameter of shape (N,) or (1,) makes the result (N, ...), also for q (n,)
+        shape = batch or ((N,) if any(a.ndim == 1 for a in arrays.values()) else ())
+        return [arrays[p].reshape(()) if arrays[p].shape == (1,) else arrays[p] for p in needed], shape
+
+    def _evaluate(self, kind, arrays, names, values, width):
+        arrays = self._arrays(arrays, names)
+        function, needed = self._function(kind)
+        params, shape = self._parameters(kind, needed, values, arrays[0].shape[:-1])
+        out = np.empty((*shape, width))
+        if not shape:
+            for k, column in enumerate(function(*arrays, params)):
+                out[k] = column
+            return out
+        arrays = [np.broadcast_to(x, (*shape, self.n)) for x in arrays]  # q (n,): the same q for every sample
+        for start in range(0, shape[0], BLOCK):
+            part = slice(start, start + BLOCK)
+            p = [v[part] if v.ndim else v for v in params]
+            for k, column in enumerate(function(*(x[part] for x in arrays), p)):
+                out[part, k] = column
+        return out
+
+    def inverse_dynamics(self, q, qd, qdd, **parameters):
+        """T = D q̈ + h + C, paper eq 4: (n,) or (N, n), N·m (N for prismatic joints).
+
+        Parameters
+        ----------
+        q, qd, qdd : array_like, (n,) or (N, n)
+            Joint values, rates and accelerations, rad, rad/s, rad/s²; all the same shape.
+        **parameters : float or array_like, () or (N,)
+            The model's parameters by symbol name (see the class docstring for samples).
+
+        Returns
+        -------
+        numpy.ndarray, (n,) or (N, n)
+            (N, n) also for q (n,) with parameter arrays of N values.
+
+        Examples
+        --------
+        >>> from ledlib.symbolic import closed_form
+        >>> from ledlib import paper_arm
+        >>> robot = paper_arm()
+        >>> f = closed_form(robot).numeric()
+        >>> q, qd, qdd = [0.1, 0.2, 0.3, 0.4], [1, -1, 0.5, 2], [0.3, 0.1, -2, 1]
+        >>> bool(np.allclose(f.inverse_dynamics(q, qd, qdd), robot.inverse_dynamics(q, qd, qdd)))
+        True
+        """
+        return self._evaluate("inverse_dynamics", (q, qd, qdd), ("q", "qd", "qdd"), parameters, self.n)
+
+    def inertia_matrix(self, q, **parameters):
+        """D(q), paper eqs 4 and 15: (n, n) or (N, n, n), kg·m² (revolute).
+
+        (N, n, n) also for q (n,) with parameter arrays of N values (class docstring).
+
+        Examples
+        --------
+        >>> from ledlib.symbolic import closed_form
+        >>> from ledlib import paper_arm
+        >>> f = closed_form(paper_arm(masses=(1, 1, 1, 1), lengths=(1, 1, 1, 1))).numeric()
+        >>> f.inertia_matrix([0, 0, 0, 0])[3].round(4).tolist()
+        [0.0, 1.3333, 0.8333, 0.3333]
+        """
+        n = self.n
+        upper = self._evaluate("inertia_matrix", (q,), ("q",), parameters, n * (n + 1) // 2)
+        D = np.empty((*upper.shape[:-1], n, n))
+        i, k = np.triu_indices(n)
+        D[..., i, k] = upper
+        D[..., k, i] = upper
+        return D
+
+    def velocity_terms(self, q, qd, **parameters):
+        """h(q, q̇), paper eq 3 (Coriolis and centrifugal): (n,) or (N, n), N·m.
+
+        (N, n) also for q (n,) with parameter arrays of N values (class docstring).
+
+        Examples
+        --------
+        >>> from ledlib.symbolic import closed_form
+        >>> from ledlib import paper_arm
+        >>> f = closed_form(paper_arm(masses=(1, 1, 1, 1), lengths=(1, 1, 1, 1))).numeric()
+        >>> (f.velocity_terms([0, 0, 0.5, 0], [0, 1, 0, 0]).round(4) + 0.0).tolist()   # q̇2 = 1 rad/s
+        [0.0, 0.0, 0.9589, 0.2397]
+        """
+        return self._evaluate("velocity_terms", (q, qd), ("q", "qd"), parameters, self.n)
+
+    def gravity_terms(self, q, **parameters):
+        """C(q), paper eqs 11–14 — the **gravity** vector: (n,) or (N, n), N·m.
+
+        (N, n) also for q (n,) with parameter arrays of N values (class docstring).
+
+        Examples
+        --------
+        >>> from ledlib.symbolic import closed_form
+        >>> from ledlib import paper_arm
+        >>> m, l = sp.symbols("m1:5", positive=True), sp.symbols("l1:5", positive=True)
+        >>> f = closed_form(paper_arm(masses=m, lengths=l, gravity=sp.Symbol("g"))).numeric()
+        >>> float(f.gravity_terms(np.zeros(4), m2=2.0, m3=0.0, m4=0.0, l2=1.0, l3=1.0, l4=1.0, g=9.81)[1])
+        9.81
+        >>> f.gravity_terms(np.zeros(4), m2=2.0, m3=0.0, m4=np.array([1.0, 2.0]), l2=1.0, l3=1.0, l4=1.0,
+        ...                 g=9.81)[:, 3].round(3).tolist()   # N·m at joint 4, for m4 = 1 and 2 kg
+        [4.905, 9.81]
+        """
+        return self._evaluate("gravity_terms", (q,), ("q",), parameters, self.n)

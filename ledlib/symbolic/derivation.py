@@ -1,0 +1,348 @@
+"""Closed-form dynamic coefficients D(q), h(q, q̇), C(q) in sympy, and fast numpy code from them.
+
+The paper (eqs 3, 4, 11–15) defines the coefficients by trace sums over the 4×4 matrices
+U_ij. Expanding those sums and then simplifying them is slow (about a minute for D of the
+four-joint paper arm) and the result reads like nothing a textbook prints. This module
+derives the same coefficients from the energies instead, keeping every piece small:
+
+1. **Body-frame velocity Jacobians.** Walking out along the chain, the angular velocity ω and
+   the velocity v of frame j's origin produced by a unit rate of joint k are carried into
+   frame j by the single link transform A_j = [R t; 0 1]:
+   ``ω ← Rᵀω``, ``v ← Rᵀ(v + ω × t)``, and the new joint adds ``ω = Rᵀz``, ``v = Rᵀ(z × t)``
+   (revolute) or ``v = Rᵀz`` (prismatic). In its own frame a link's Jacobian does not depend on
+   the joints before it that merely turn the whole chain, and each entry is a short sum of
+   ``cos``/``sin`` of angle sums: every step is expanded and its products merged back into
+   angle sums (``c_2 c_3 − s_2 s_3 → c_23``, sympy's ``fu.TR10i``) before the next one.
+2. **Kinetic energy, link by link.** With v_c = v + ω × r̄ the velocity of the centre of mass,
+   ``D = Σ_links m v_cᵀ v_c + ωᵀ I_c ω`` (I_c about the centre of mass, link axes). Each
+   link's share of each D_ik is simplified on its own, keeping the shorter of the product
+   form (D_11 stays a sum of squared horizontal reaches) and the expanded, angle-summed form.
+   A fixed link (``joint="fixed"``, e.g. a locked joint) is a body carried by the link before
+   it: its Jacobian is that link's, transported by the constant A; that is the same as
+   lumping ``J ← J + A J_fixed Aᵀ`` into the previous link's pseudo-inertia.
+3. **h from D.** The paper's ``h_ikm = Σ_j Tr(U_jkm J_j U_jiᵀ)`` equals the Christoffel symbol
+   of the first kind, ``h_ikm = ½(∂D_ik/∂q_m + ∂D_im/∂q_k − ∂D_km/∂q_i)``, formed per link from
+   the compact D and simplified per term; ``h_i = Σ_k Σ_m h_ikm q̇_k q̇_m``.
+4. **C from the potential energy.** ``V = −Σ_links m G·p_c`` with the height of each centre of
+   mass carried along the chain like the velocities; ``C_i = ∂V/∂q_i``, the paper's
+   ``C_i = −Σ_j m_j G U_ji r̄_j``. **C is the gravity vector** (paper notation), not the Coriolis
+   matrix of many other libraries; Coriolis and centrifugal terms are h.
+
+The result is a :class:`ClosedForm`; :meth:`ClosedForm.numeric` compiles it
+(:mod:`ledlib.symbolic.codegen`).
+"""
+
+import time
+
+import numpy as np
+import sympy as sp
+
+from ..errors import LedlibError
+from .codegen import NumericClosedForm
+from .exact import exact
+from .simplify import pythagoras, shortest
+
+
+def _vec(*entries):
+    return sp.Matrix(entries)
+
+
+def _cross(a, b):
+    return _vec(a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def _dot(a, b):
+    return sum((a[i] * b[i] for i in range(3)), sp.Integer(0))
+
+
+class ClosedForm:
+    """The closed-form coefficients of a manipulator (built by :func:`closed_form`).
+
+    Attributes
+    ----------
+    robot : Manipulator
+        The model they were derived from.
+    q, qd, qdd : tuple of sympy.Symbol, (n,)
+        Joint values (rad or m), rates and accelerations, named by ``robot.joint_numbers``
+        (``q1, q3, q4`` after locking joint 2 of four).
+    parameters : tuple of sympy.Symbol
+        Every symbol of the model's parameters (masses, lengths, g, lock angles), sorted by
+        name; :meth:`numeric` takes them as keyword arguments of the same names. Some may not
+        appear in the coefficients (the paper arm's m1 and l1: link 1 lies on joint 1's axis).
+    D : sympy.Matrix, (n, n)
+        Inertia matrix, paper eqs 4 and 15; ``D[i-1, k-1]`` is D_ik, kg·m² (revolute).
+    h : sympy.Matrix, (n, 1)
+        Coriolis and centrifugal terms ``h_i = Σ_k Σ_m h_ikm q̇_k q̇_m``, paper eq 3, N·m.
+    C : sympy.Matrix, (n, 1)
+        **Gravity** terms, paper eqs 11–14, N·m.
+    V : sympy expression
+        Potential energy, J (zero with every centre of mass at the base origin's height).
+    seconds : float
+        Wall-clock time the derivation took, s.
+    """
+
+    def __init__(self, robot, q, qd, qdd, D, link_D, C, V_parts, owners, seconds):
+        self.robot = robot
+        self.n = len(q)
+        self.q, self.qd, self.qdd = q, qd, qdd
+        self.D, self.C = D, C
+        self.V = sum(V_parts, sp.Integer(0))
+        self._link_D = link_D  # per body: {(i, k): share of D_ik}, i ≤ k, 0-based
+        self._V_parts = V_parts
+        self._owners = owners  # per body: 0-based position of the moving link it belongs to
+        self._gamma = {}
+        start = time.perf_counter()
+        self.h = sp.Matrix([self._h_row(i) for i in range(self.n)])
+        self.seconds = seconds + time.perf_counter() - start
+        symbols = _robot_symbols(robot)
+        self.parameters = tuple(sorted(symbols, key=lambda s: s.name))
+
+    def _d(self, shares, i, k):
+        return shares.get((min(i, k), max(i, k)), sp.Integer(0))
+
+    def _gamma_entry(self, i, k, m):
+        key = (i, min(k, m), max(k, m))
+        if key not in self._gamma:
+            q = self.q
+            total = sp.Integer(0)
+            for shares in self._link_D:
+                piece = (sp.diff(self._d(shares, i, k), q[m]) + sp.diff(self._d(shares, i, m), q[k])
+                         - sp.diff(self._d(shares, k, m), q[i])) / 2
+                total += shortest(piece)
+            self._gamma[key] = total
+        return self._gamma[key]
+
+    def _h_row(self, i):
+        qd = self.qd
+        row = sp.Integer(0)
+        for k in range(self.n):
+            for m in range(k, self.n):
+                weight = qd[k] ** 2 if k == m else 2 * qd[k] * qd[m]
+                row += self._gamma_entry(i, k, m) * weight
+        return row
+
+    def christoffel(self, i, k, m):
+        """h_ikm = ½(∂D_ik/∂q_m + ∂D_im/∂q_k − ∂D_km/∂q_i), paper eq 3, kg·m².
+
+        Parameters
+        ----------
+        i, k, m : int
+            Positions 1..n of the moving joints in the model (joint ``robot.joint_numbers[p-1]``
+            at position p; after ``lock(2)`` positions 1, 2, 3 are joints 1, 3, 4).
+
+        Returns
+        -------
+        sympy expression
+            Symmetric in k and m; equal to the paper's ``Σ_j Tr(U_jkm J_j U_jiᵀ)``.
+
+        Examples
+        --------
+        >>> from ledlib import paper_arm
+        >>> m, l = sp.symbols("m1:5", positive=True), sp.symbols("l1:5", positive=True)
+        >>> cf = closed_form(paper_arm(masses=m, lengths=l).lock(2, at=0))
+        >>> cf.christoffel(3, 2, 2)  # joint 4 from joint 3's rate squared
+        l3*l4*m4*sin(q4)/2
+        """
+        self._check_positions("christoffel", i=i, k=k, m=m)
+        return self._gamma_entry(i - 1, k - 1, m - 1)
+
+    def trace_term(self, j, i, k):
+        """Tr(U_ji J_j U_jkᵀ) in closed form: moving link j's share of D_ik, paper eq 15, kg·m².
+
+        Parameters
+        ----------
+        j, i, k : int
+            Positions 1..n; J_j is moving link j with the fixed links after it lumped in.
+
+        Returns
+        -------
+        sympy expression (zero if j < max(i, k))
+
+        Examples
+        --------
+        >>> from ledlib import paper_arm
+        >>> m, l = sp.symbols("m1:5", positive=True), sp.symbols("l1:5", positive=True)
+        >>> cf = closed_form(paper_arm(masses=m, lengths=l))
+        >>> cf.trace_term(4, 4, 4)
+        l4**2*m4/3
+        """
+        self._check_positions("trace_term", j=j, i=i, k=k)
+        key = (min(i, k) - 1, max(i, k) - 1)
+        pairs = zip(self._link_D, self._owners, strict=True)
+        return sum((shares.get(key, 0) for shares, owner in pairs if owner == j - 1), sp.Integer(0))
+
+    def gravity_term(self, j, i):
+        """−m_j G U_ji r̄_j in closed form: moving link j's share of C_i, paper eqs 11–14, N·m.
+
+        Parameters
+        ----------
+        j, i : int
+            Positions 1..n; link j with the fixed links after it lumped in.
+
+        Returns
+        -------
+        sympy expression (zero if j < i)
+
+        Examples
+        --------
+        >>> from ledlib import paper_arm
+        >>> m, l = sp.symbols("m1:5", positive=True), sp.symbols("l1:5", positive=True)
+        >>> cf = closed_form(paper_arm(masses=m, lengths=l, gravity=sp.Symbol("g")))
+        >>> cf.gravity_term(4, 4)
+        g*l4*m4*cos(q2 + q3 + q4)/2
+        """
+        self._check_positions("gravity_term", j=j, i=i)
+        return sum((shortest(sp.diff(v, self.q[i - 1])) for v, owner in zip(self._V_parts, self._owners, strict=True)
+                    if owner == j - 1), sp.Integer(0))
+
+    def _check_positions(self, where, **indices):
+        for name, p in indices.items():
+            if isinstance(p, bool) or not isinstance(p, (int, np.integer)) or not 1 <= p <= self.n:
+                raise LedlibError(f"{where}: index {name}={p!r} is out of range 1..{self.n} "
+                                  f"(positions of joints {self.robot.joint_numbers})")
+
+    @property
+    def torque(self):
+        """T = D q̈ + h + C, paper eq 4, as a sympy Matrix (n, 1) in q, q̇, q̈, N·m.
+
+        Examples
+        --------
+        >>> from ledlib import paper_arm
+        >>> cf = closed_form(paper_arm(masses=(1, 1, 1, 1), lengths=(1, 1, 1, 1)))
+        >>> cf.torque.shape
+        (4, 1)
+        """
+        return self.D * sp.Matrix(self.qdd) + self.h + self.C
+
+    def numeric(self):
+        """Vectorised numpy functions of the closed forms (:class:`NumericClosedForm`).
+
+        Examples
+        --------
+        >>> from ledlib import paper_arm
+        >>> f = closed_form(paper_arm(masses=(1, 1, 1, 1), lengths=(1, 1, 1, 1))).numeric()
+        >>> f.gravity_terms([0, 0, 0, 0]).round(3).tolist()   # N·m
+        [0.0, 44.145, 19.62, 4.905]
+        """
+        return NumericClosedForm(self)
+
+    def __repr__(self):
+        return f"ClosedForm(n={self.n}, joints={self.robot.joint_numbers}, parameters={self.parameters})"
+
+
+def _rotation(theta, alpha):
+    ct, st, ca, sa = sp.cos(theta), sp.sin(theta), sp.cos(alpha), sp.sin(alpha)
+    return sp.Matrix([[ct, -st * ca, st * sa], [st, ct * ca, -ct * sa], [0, sa, ca]])
+
+
+def _robot_symbols(robot):
+    """Every free symbol in the robot's parameters and gravity."""
+    values = list(robot.gravity)
+    for link in robot.links:
+        values += [link.a, link.alpha, link.d, link.theta, link.mass, *list(link.com),
+                   *np.asarray(link.inertia.tolist(), dtype=object).ravel()]
+    return set().union(*(x.free_symbols for x in values if isinstance(x, sp.Basic)))
+
+
+def _joint_symbols(robot):
+    names = robot.joint_numbers
+    q = tuple(sp.Symbol(f"q{j}", real=True) for j in names)
+    qd = tuple(sp.Symbol(f"qd{j}", real=True) for j in names)
+    qdd = tuple(sp.Symbol(f"qdd{j}", real=True) for j in names)
+    return q, qd, qdd
+
+
+def closed_form(robot):
+    """Derive D(q), h(q, q̇) and C(q) of ``robot`` in closed form.
+
+    Parameters
+    ----------
+    robot : Manipulator
+        Any open chain; parameters may be numbers or sympy expressions, gravity too
+        (``paper_arm(gravity=sp.Symbol("g", positive=True))``). Floats are made exact first
+        (:func:`exact`). A locked model (``robot.lock(2, at=...)``) works the same way.
+
+    Returns
+    -------
+    ClosedForm
+        ``.D`` (n, n), ``.h`` (n, 1), ``.C`` (n, 1) as sympy Matrices, ``.christoffel(i, k, m)``,
+        ``.numeric()``; indices are positions 1..n of the moving joints.
+
+    Notes
+    -----
+    Method in the module docstring. For the paper's arm with symbolic masses, lengths and g the
+    whole derivation takes a few seconds (``ClosedForm.seconds``).
+
+    Examples
+    --------
+    The paper's arm, fully symbolic; D_11 comes out as a sum of squared horizontal reaches:
+
+    >>> from ledlib import paper_arm
+    >>> m, l = sp.symbols("m1:5", positive=True), sp.symbols("l1:5", positive=True)
+    >>> g = sp.Symbol("g", positive=True)
+    >>> cf = closed_form(paper_arm(masses=m, lengths=l, gravity=g))
+    >>> cf.q, cf.C[3]
+    ((q1, q2, q3, q4), g*l4*m4*cos(q2 + q3 + q4)/2)
+    >>> cf.D[3, 3], cf.D[2, 3]
+    (l4**2*m4/3, l4*m4*(l3*cos(q4)/2 + l4/3))
+    """
+    start = time.perf_counter()
+    q, qd, qdd = _joint_symbols(robot)
+    clash = {s.name for s in q + qd + qdd} & {s.name for s in _robot_symbols(robot)}
+    if clash:
+        raise LedlibError(f"closed_form: parameter symbols {sorted(clash)} clash with the joint symbols")
+    n = len(q)
+    gravity = _vec(*(exact(x) for x in robot.gravity))
+    omega = [sp.zeros(3, 1) for _ in range(n)]  # Jacobian columns of the current frame, in it
+    vel = [sp.zeros(3, 1) for _ in range(n)]
+    g_here, height = gravity, sp.Integer(0)    # gravity in the current frame; G·p of its origin
+    link_D, V_parts, owners = [], [], []
+    p = -1  # position of the last moving joint
+    for link in robot.links:
+        a, d = exact(link.a), exact(link.d)
+        alpha, theta = exact(link.alpha, angle=True), exact(link.theta, angle=True)
+        if link.joint == "revolute":
+            p += 1
+            theta = theta + q[p]
+        elif link.joint == "prismatic":
+            p += 1
+            d = d + q[p]
+        R = _rotation(theta, alpha)
+        t = _vec(a * sp.cos(theta), a * sp.sin(theta), d)
+        Rt = R.T
+        for k in range(p + 1 if link.joint == "fixed" else p):
+            if omega[k].is_zero_matrix and vel[k].is_zero_matrix:
+                continue
+            vel[k] = (Rt * (vel[k] + _cross(omega[k], t))).applyfunc(pythagoras)
+            omega[k] = (Rt * omega[k]).applyfunc(pythagoras)
+        z = _vec(0, 0, 1)
+        if link.joint == "revolute":
+            omega[p] = (Rt * z).applyfunc(pythagoras)
+            vel[p] = (Rt * _cross(z, t)).applyfunc(pythagoras)
+        elif link.joint == "prismatic":
+            vel[p] = (Rt * z).applyfunc(pythagoras)
+        height = pythagoras(height + _dot(g_here, t))
+        g_here = (Rt * g_here).applyfunc(pythagoras)
+        # this link as a body: mass, centre of mass and inertia about it, in its frame
+        mass = exact(link.mass)
+        com = _vec(*(exact(x) for x in list(link.com)))
+        inertia = sp.Matrix(3, 3, [exact(x) for x in np.asarray(link.inertia.tolist(), dtype=object).ravel()])
+        if (mass == 0 and inertia.is_zero_matrix) or p < 0:
+            continue  # no body, or a fixed link before the first joint (part of the base)
+        owners.append(p)
+        V_parts.append(shortest(-mass * (height + _dot(g_here, com))))
+        vc = [(vel[k] + _cross(omega[k], com)).applyfunc(pythagoras) for k in range(p + 1)]
+        shares = {}
+        for i in range(p + 1):
+            for k in range(i, p + 1):
+                share = mass * _dot(vc[i], vc[k]) + (omega[i].T * inertia * omega[k])[0]
+                share = shortest(share)
+                if share != 0:
+                    shares[i, k] = share
+        link_D.append(shares)
+    D = sp.zeros(n, n)
+    for i in range(n):
+        for k in range(i, n):
+            D[i, k] = D[k, i] = sum((s.get((i, k), 0) for s in link_D), sp.Integer(0))
+    C = sp.Matrix([sum((shortest(sp.diff(v, q[i])) for v in V_parts), sp.Integer(0)) for i in range(n)])
+    return ClosedForm(robot, q, qd, qdd, D, link_D, C, V_parts, owners, time.perf_counter() - start)

@@ -1,0 +1,76 @@
+"""Notebook 02's panel: link mass and length → J_i (:func:`link_inertia_panel`).
+"""
+
+import numpy as np
+
+from ..model.inertia import pseudo_inertia, rod
+from ..viz.matrices import show_matrix
+from .panel import Panel, _figure, slider
+
+
+def rod_link_inertia(mass, length, axis="-x"):
+    """J_i (4, 4) of a uniform slender rod link, paper eq 33 (with J(4,1) = −½ m l).
+
+    Parameters
+    ----------
+    mass : float
+        Link mass m_i, kg.
+    length : float
+        Link length l_i, m.
+    axis : {"-x", "+x", "-y", "+y", "-z", "+z"}
+        Direction of the rod from frame i's origin; ``"-x"`` for a DH link whose frame sits at
+        its distal end.
+
+    Returns
+    -------
+    numpy.ndarray, (4, 4)
+        kg·m² (3×3 block), kg·m (last row and column), kg (corner).
+
+    Examples
+    --------
+    >>> rod_link_inertia(3.0, 1.0)[[0, 0, 3, 3], [0, 3, 0, 3]].tolist()
+    [1.0, -1.5, -1.5, 3.0]
+    """
+    return pseudo_inertia(mass, *rod(mass, length, axis))
+
+
+def link_inertia_panel(mass=5.0, length=0.40, axis="-x"):
+    """Sliders for a rod link's mass and length → its pseudo-inertia J_i (paper eq 33).
+
+    Parameters
+    ----------
+    mass : float
+        Initial m_i, kg, in [0.1, 20].
+    length : float
+        Initial l_i, m, in [0.05, 1.5].
+    axis : str
+        Direction of the rod from frame i's origin (see :func:`ledlib.model.inertia.rod`).
+
+    Returns
+    -------
+    Panel
+        ``panel.result`` is J_i (4, 4) from :func:`rod_link_inertia`.
+
+    Examples
+    --------
+    >>> panel = link_inertia_panel(mass=3.0, length=1.0)
+    >>> print(panel.text)
+    J_i (kg·m², kg·m, kg) =
+       1.0000    0.0000    0.0000   -1.5000
+       0.0000    0.0000    0.0000    0.0000
+       0.0000    0.0000    0.0000    0.0000
+      -1.5000    0.0000    0.0000    3.0000
+    """
+    controls = {"mass": slider("m_i", mass, 0.1, 20.0, 0.1, "kg"),
+                "length": slider("l_i", length, 0.05, 1.5, 0.01, "m")}
+
+    def compute(mass, length):
+        return rod_link_inertia(mass, length, axis)
+
+    def render(J):
+        rows = [" ".join(f"{v:9.4f}" for v in row) for row in np.round(J, 4) + 0.0]
+        fig, (ax,) = _figure(1, 4.2, 3.6)
+        show_matrix(ax, J, labels=["x", "y", "z", "1"], fmt="{:.3g}", title="J_i (rod, eq 33)")
+        return "J_i (kg·m², kg·m, kg) =\n" + "\n".join(rows), [fig]
+
+    return Panel(controls, compute, render, columns=2, title="rod link: mass and length")

@@ -1,0 +1,91 @@
+"""Notebook 01's panel: joint angles → the arm drawn (:func:`joint_angles_panel`).
+"""
+
+import numpy as np
+
+from ..errors import LedlibError
+from ..paper.arm import paper_arm
+from ..viz.arm import draw_arm
+from .panel import Panel, _figure, slider
+
+
+def arm_pose(q_deg, robot=None):
+    """Frames and tool position of a robot for joint angles given in degrees.
+
+    Parameters
+    ----------
+    q_deg : array_like, (n,)
+        Joint angles, degrees (revolute joints; a prismatic joint's value is taken in m).
+    robot : Manipulator, optional
+        The paper's arm (:func:`ledlib.paper_arm`) by default.
+
+    Returns
+    -------
+    frames : numpy.ndarray, (L + 1, 4, 4)
+        T_0^i, i = 0..L; index 0 is the base frame.
+    tool : numpy.ndarray, (3,)
+        Origin of the last frame in base coordinates, m.
+
+    Examples
+    --------
+    >>> frames, tool = arm_pose([0, 90, 0, 0])   # arm straight up
+    >>> frames.shape, np.round(tool, 3).tolist()
+    ((5, 4, 4), [0.0, 0.0, 1.3])
+    """
+    robot = paper_arm() if robot is None else robot
+    q = np.asarray(q_deg, dtype=float).copy()
+    revolute = np.array([link.joint == "revolute" for link in robot.links if link.moves])
+    if q.shape != revolute.shape:
+        raise LedlibError(f"arm_pose: q_deg has shape {q.shape}: expected ({robot.n},)")
+    q[revolute] = np.radians(q[revolute])
+    frames = robot.fkine(q)
+    return frames, frames[-1, :3, 3].copy()
+
+
+def joint_angles_panel(robot=None, q_deg=(0.0, 30.0, -60.0, 30.0), views=("side", "top")):
+    """Sliders q1..qn in degrees → the arm redrawn and the tool position printed.
+
+    Parameters
+    ----------
+    robot : Manipulator, optional
+        Revolute joints only; the paper's arm by default.
+    q_deg : sequence of n floats
+        Initial angles, degrees, each within ±180.
+    views : sequence of {"side", "top", "3d"}
+        One drawing per view (:func:`ledlib.draw_arm`).
+
+    Returns
+    -------
+    Panel
+        The widget; ``panel.result`` is ``(frames, tool)``
+        from :func:`arm_pose`.
+
+    Examples
+    --------
+    >>> panel = joint_angles_panel(q_deg=(0, 90, 0, 0))   # arm straight up
+    >>> sorted(panel.controls), panel.text
+    (['q1', 'q2', 'q3', 'q4'], 'tool at x = 0.000 m, y = 0.000 m, z = 1.300 m')
+    >>> panel.controls["q2"].value = 0.0                 # what moving the slider does
+    >>> panel.text
+    'tool at x = 0.900 m, y = 0.000 m, z = 0.400 m'
+    """
+    robot = paper_arm() if robot is None else robot
+    if any(link.joint == "prismatic" for link in robot.links):
+        raise LedlibError("joint_angles_panel: angle sliders need a robot with revolute joints only")
+    if len(q_deg) != robot.n:
+        raise LedlibError(f"joint_angles_panel: {len(q_deg)} angles given for {robot.n} joints")
+    names = [f"q{j}" for j in robot.joint_numbers]
+    controls = {name: slider(name, float(v), -180.0, 180.0, 1.0, "°") for name, v in zip(names, q_deg, strict=True)}
+
+    def compute(**values):
+        return arm_pose([values[name] for name in names], robot)
+
+    def render(result):
+        frames, tool = result
+        x, y, z = (0.0 if abs(v) < 5e-4 else v for v in tool)
+        fig, axes = _figure(len(views), 4.2 * len(views), 3.8, [("3d" if v == "3d" else None) for v in views])
+        for ax, view in zip(axes, views, strict=True):
+            draw_arm(ax, frames, view=view)
+        return f"tool at x = {x:.3f} m, y = {y:.3f} m, z = {z:.3f} m", [fig]
+
+    return Panel(controls, compute, render, columns=min(2, len(names)), title="joint angles")

@@ -1,0 +1,10 @@
+"""The workcell: time laws and paths through via points (:mod:`~ledlib.workcell.trajectory`),
+the workcell file with its points, route and limits (:mod:`~ledlib.workcell.cell`), and capsule
+geometry for clearance (:mod:`~ledlib.workcell.geometry`).
+"""
+
+from .cell import CASES, TimeLaw, Workcell, load_workcell, workcell_from_dict
+from .geometry import Obstacle, clearance, link_segments, segment_distance
+
+__all__ = ["CASES", "Obstacle", "TimeLaw", "Workcell", "clearance", "link_segments", "load_workcell",
+           "segment_distance", "workcell_from_dict"]
