@@ -297,9 +297,10 @@ def test_numeric_input_errors_are_ledlib_errors():
         f.inverse_dynamics(np.zeros((3, 4)), np.zeros((3, 4)), np.zeros((2, 4)), **values)
     with pytest.raises(LedlibError, match=r"qd has shape \(3,\)"):
         f.velocity_terms(z, np.zeros(3), **values)
-    with pytest.raises(LedlibError, match="q is not an array of numbers"):
+    # the one validator's wording (ledlib.validate), the same as Manipulator's
+    with pytest.raises(LedlibError, match="q is not an array of real numbers"):
         f.gravity_terms(["a"] * 4, **values)
-    with pytest.raises(LedlibError, match="parameter g='x' is not a number"):
+    with pytest.raises(LedlibError, match="parameter g is not an array of real numbers: 'x'"):
         f.gravity_terms(z, **(values | {"g": "x"}))
 
 

@@ -1,8 +1,9 @@
 """A Manipulator turned into numeric arrays, and the checking of joint-space inputs.
 
 Kept apart from :mod:`ledlib.model` so the model stays plain data (symbolic or numeric) and
-the numeric kernels (:mod:`ledlib.dynamics.lagrange_euler`, :mod:`ledlib.dynamics.newton_euler`) share one
-validated, precomputed form of it.
+the numeric kernels (:mod:`ledlib.dynamics.lagrange_euler`, :mod:`ledlib.dynamics.newton_euler`)
+share one precomputed form of it. Inputs are checked by the model's methods
+(:func:`ledlib.validate.joint_arrays`) before they reach a kernel.
 """
 
 import numpy as np
@@ -66,6 +67,9 @@ class NumericChain:
         second_moment = self.J[:, :3, :3]
         self.inertia_origin = (np.trace(second_moment, axis1=1, axis2=2)[:, None, None] * np.eye(3)
                                - second_moment)
+        for array in (self.a, self.alpha, self.d, self.theta, self.moving, self.revolute, self.Q, self.gravity,
+                      self.J, self.mass, self.first_moment, self.inertia_origin, *self._rest):
+            array.flags.writeable = False  # cached on an immutable model: never changed
 
     def _lumped_pseudo_inertias(self, links):
         J = np.zeros((self.n, 4, 4))
@@ -81,29 +85,39 @@ class NumericChain:
                     J[owner] += to_owner @ link.pseudo_inertia() @ to_owner.T
         return J
 
-    def batch(self, x, name="q"):
-        """Check a joint-space input; return it as ``(N, n)`` and whether it was one sample.
+    def in_blocks(self, function, arrays, block):
+        """``function(self, *arrays)`` run over cache-sized blocks of samples, results stacked.
 
+        Parameters
+        ----------
+        function : callable
+            A kernel taking this chain and (N, n) arrays, returning an (N, ...) array.
+        arrays : sequence of numpy.ndarray, each (N, n)
+            Checked inputs (:func:`ledlib.validate.joint_arrays`).
+        block : int
+            Samples per call: each call is vectorised over one block, small enough that its
+            work arrays stay in cache.
+
+        Returns
+        -------
+        numpy.ndarray, (N, ...)
+
+        Examples
+        --------
         >>> from ledlib import paper_arm
-        >>> paper_arm().chain().batch([0.0, 0.0, 0.0], "q")
-        Traceback (most recent call last):
-        ...
-        ledlib.errors.LedlibError: q has shape (3,): expected (4,) or (N, 4) for a robot with 4 moving joints
+        >>> chain = paper_arm().chain()
+        >>> chain.in_blocks(type(chain).frames, [np.zeros((10, 4))], block=3).shape
+        (10, 5, 4, 4)
         """
-        try:
-            array = np.asarray(x)
-            if array.dtype.kind in "bcmMSUV":  # booleans, complex numbers, times, text
-                raise TypeError
-            array = array.astype(float, copy=False)
-        except (TypeError, ValueError):
-            raise LedlibError(f"{name} is not an array of real numbers: {x!r}") from None
-        if array.ndim not in (1, 2) or array.shape[-1] != self.n:
-            raise LedlibError(
-                f"{name} has shape {array.shape}: expected ({self.n},) or (N, {self.n}) "
-                f"for a robot with {self.n} moving joints")
-        if not np.all(np.isfinite(array)):
-            raise LedlibError(f"{name} contains NaN or infinite values")
-        return np.atleast_2d(array), array.ndim == 1
+        count = len(arrays[0])
+        result = function(self, *(x[:block] for x in arrays))
+        if count <= block:
+            return result
+        first, result = result, np.empty((count, *result.shape[1:]))
+        result[:block] = first
+        for start in range(block, count, block):
+            result[start:start + block] = function(self, *(x[start:start + block] for x in arrays))
+        return result
 
     def frames(self, q):
         """T_0^i for every frame, ``(N, L + 1, 4, 4)``, from joint values ``q`` (N, n).

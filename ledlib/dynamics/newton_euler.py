@@ -98,9 +98,51 @@ def forward_dynamics(chain, q, qd, tau):
     """
     bias = inverse_dynamics(chain, q, qd, np.zeros_like(q))
     D = inertia_matrix(chain, q)
-    eigenvalues = np.linalg.eigvalsh(D)
-    singular = eigenvalues[:, 0] <= SINGULAR * np.abs(eigenvalues[:, -1])
+    singular = _singular(D)
     D[singular] = np.eye(chain.n)
-    qdd = np.linalg.solve(D, (tau - bias)[..., None])[..., 0]
+    with np.errstate(over="ignore", invalid="ignore"):  # the caller reports rows that overflow
+        qdd = np.linalg.solve(D, (tau - bias)[..., None])[..., 0]
     qdd[singular] = np.nan
     return qdd
+
+
+def _singular(D):
+    eigenvalues = np.linalg.eigvalsh(D)
+    return eigenvalues[:, 0] <= SINGULAR * np.abs(eigenvalues[:, -1])
+
+
+def singular_samples(chain, q):
+    """Which samples q (N, n) have a singular D(q), (N,) bool (see :func:`forward_dynamics`).
+
+    Examples
+    --------
+    >>> from ledlib import paper_arm
+    >>> singular_samples(paper_arm().chain(), np.array([[0.0, np.pi / 2, 0.0, 0.0], [0.0, 0.3, 0.2, 0.1]])).tolist()
+    [True, False]
+    """
+    return _singular(inertia_matrix(chain, q))
+
+
+def non_finite_samples(chain, q, qdd):
+    """Why some rows of q̈ (from :func:`forward_dynamics`) are not finite, or ``""`` if all are.
+
+    A singular D(q) (a joint that moves no mass) is named first; otherwise the rows overflowed.
+    Samples are named by their bare index in ``q`` (N, n).
+
+    Examples
+    --------
+    >>> from ledlib import paper_arm
+    >>> chain = paper_arm().chain()
+    >>> print(non_finite_samples(chain, np.zeros((2, 4)), np.array([[0.0] * 4, [np.inf] * 4]))[:50])
+    q̈ overflows (the torques are too large for float
+    """
+    bad = np.flatnonzero(~np.isfinite(qdd).all(axis=1))
+    if not bad.size:
+        return ""
+    singular = bad[singular_samples(chain, q[bad])]
+    if singular.size:
+        return (f"D(q) is singular at {singular.size} sample(s), the first at index {singular[0]}, "
+                f"q = {np.round(q[singular[0]], 6).tolist()} rad: some joint moves no mass there "
+                f"(e.g. rod links all on joint 1's axis)")
+    return (f"q̈ overflows (the torques are too large for float arithmetic) at {bad.size} sample(s), the first "
+            f"at index {bad[0]}, q = {np.round(q[bad[0]], 6).tolist()} rad")

@@ -119,6 +119,45 @@ def mass_properties(pseudo):
     return mass, com, inertia
 
 
+def with_point_mass(mass, com, inertia, point_mass, position):
+    """Mass properties of a body with a point mass added: the pseudo-inertias add.
+
+    Plain arithmetic, so floats and sympy expressions alike (``mass + point_mass`` must not be 0).
+
+    Parameters
+    ----------
+    mass : float, kg
+    com : sequence of 3, m
+    inertia : (3, 3) array_like, kg·m², about ``com``
+    point_mass : float, kg
+    position : sequence of 3, m, same frame
+
+    Returns
+    -------
+    mass : float, kg
+    com : list of 3, m
+    inertia : list of 3 lists of 3, kg·m², about the new centre of mass
+
+    Examples
+    --------
+    Two 1 kg points 1 m apart: the centre of mass half-way, 0.5 kg·m² about the transverse axes.
+
+    >>> m, c, I = with_point_mass(1.0, (0, 0, 0), np.zeros((3, 3)), 1.0, (1.0, 0, 0))
+    >>> m, c, [float(I[k][k]) for k in range(3)]
+    (2.0, [0.5, 0.0, 0.0], [0.0, 0.5, 0.5])
+    """
+    total = mass + point_mass
+    new_com = [(mass * c0 + point_mass * c1) / total for c0, c1 in zip(com, position, strict=True)]
+    result = [[inertia[i][j] for j in range(3)] for i in range(3)]
+    for body_mass, c in ((mass, list(com)), (point_mass, list(position))):
+        r = [ci - ni for ci, ni in zip(c, new_com, strict=True)]
+        r2 = sum(x * x for x in r)
+        for i in range(3):
+            for j in range(3):
+                result[i][j] += body_mass * ((r2 if i == j else 0) - r[i] * r[j])
+    return total, new_com, result
+
+
 def point_mass_pseudo_inertia(mass, position):
     """Pseudo-inertia (4, 4) of a point mass, kg at ``position`` (3,) m: ``m r r^T``.
 

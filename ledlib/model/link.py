@@ -4,35 +4,52 @@ Parameters may be floats or sympy expressions (for :mod:`ledlib.symbolic`); nume
 methods need numbers and say so otherwise.
 """
 
-import math
 import warnings
 
 import numpy as np
 import sympy as sp
 
 from ..errors import LedlibError
+from ..validate import real_number
 from . import inertia as _inertia
 
 JOINT_KINDS = ("revolute", "prismatic", "fixed")
 
 
 def _scalar(value, where, field):
-    """A float, or a sympy expression kept as it is; anything else is an error."""
+    """A float, or a sympy expression kept as it is; anything else is an error (:func:`real_number`)."""
     if isinstance(value, sp.Basic):
-        if value.is_number:
-            value = complex(value)
-            if value.imag:
-                raise LedlibError(f"{where}: field '{field}': {value} is not real")
-            value = value.real
-        else:
+        if not value.is_number:
             return value
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise LedlibError(f"{where}: field '{field}': {value!r} is not a number") from None
-    if not math.isfinite(value):
-        raise LedlibError(f"{where}: field '{field}': {value} is not finite")
-    return value
+        value = complex(value)
+        if value.imag:
+            raise LedlibError(f"{where}: field '{field}': {value} is not real")
+        value = value.real
+    return real_number(value, f"field '{field}'", where)
+
+
+def _frozen_array(values, shape, symbolic):
+    """A read-only float array, or an immutable sympy Matrix for symbolic parameters."""
+    if symbolic:
+        return sp.ImmutableMatrix(*shape, values) if len(shape) == 2 else sp.ImmutableMatrix(values)
+    array = np.array(values, dtype=float).reshape(shape)
+    array.flags.writeable = False
+    return array
+
+
+class Immutable:
+    """A value whose attributes cannot be set or deleted after ``__init__`` (which sets them
+    through ``vars(self)``), so that whatever is derived from it and cached stays right.
+    ``CHANGE`` says how to get a changed copy instead."""
+
+    CHANGE = "make a changed copy"
+
+    def __setattr__(self, name, value):
+        raise LedlibError(f"a {type(self).__name__} cannot be changed in place (tried to set {name!r}): it is "
+                          f"an immutable value, so results cached from it stay right; {self.CHANGE}")
+
+    def __delattr__(self, name):
+        self.__setattr__(name, None)
 
 
 def _vector(values, where, field, shape):
@@ -43,7 +60,7 @@ def _vector(values, where, field, shape):
     return [_scalar(x, where, field) for x in array.ravel()]
 
 
-class Link:
+class Link(Immutable):
     """One link: its DH parameters, joint kind and mass properties (SI units, radians).
 
     Parameters
@@ -82,32 +99,38 @@ class Link:
     Traceback (most recent call last):
     ...
     ledlib.errors.LedlibError: link: field 'mass': -1.0 kg is negative
+
+    A link is an immutable value: change a copy.
+
+    >>> link.mass = 5.0  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ledlib.errors.LedlibError: a Link cannot be changed in place (tried to set 'mass'): ...
+    >>> link.replace(mass=5.0).mass
+    5.0
     """
+
+    CHANGE = "make a changed copy with link.replace(mass=...) or robot.replace_link(number, mass=...)"
 
     def __init__(self, a=0.0, alpha=0.0, d=0.0, theta=0.0, joint="revolute", mass=0.0,
                  com=(0.0, 0.0, 0.0), inertia=None, name=None, physical_check=True):
+        if name is not None and not isinstance(name, str):
+            raise LedlibError(f"link: name {name!r} is not a string")
         where = name or "link"
-        if joint not in JOINT_KINDS:
+        if not isinstance(joint, str) or joint not in JOINT_KINDS:
             raise LedlibError(f"{where}: field 'joint': {joint!r} is not one of {', '.join(JOINT_KINDS)}")
-        self.name = name
-        self.joint = joint
-        self.physical_check = physical_check
-        self.a = _scalar(a, where, "a")
-        self.alpha = _scalar(alpha, where, "alpha")
-        self.d = _scalar(d, where, "d")
-        self.theta = _scalar(theta, where, "theta")
-        self.mass = _scalar(mass, where, "mass")
+        if not isinstance(physical_check, bool):
+            raise LedlibError(f"{where}: physical_check {physical_check!r} is not True or False")
+        fields = {f: _scalar(v, where, f) for f, v in (("a", a), ("alpha", alpha), ("d", d), ("theta", theta),
+                                                        ("mass", mass))}
         com = _vector(com, where, "com", (3,))
         inertia = _vector(np.zeros((3, 3)) if inertia is None else inertia, where, "inertia", (3, 3))
-        self.is_symbolic = _inertia.is_symbolic(
-            self.a, self.alpha, self.d, self.theta, self.mass, com, inertia)
-        if _inertia.is_symbolic(com, inertia, self.mass):
-            self.com = sp.Matrix(com)
-            self.inertia = sp.Matrix(3, 3, inertia)
-        else:
-            self.com = np.array(com, dtype=float)
-            self.inertia = np.array(inertia, dtype=float).reshape(3, 3)
+        symbolic = _inertia.is_symbolic(com, inertia, fields["mass"])  # one kind of array for both
+        vars(self).update(fields, name=name, joint=joint, physical_check=physical_check,
+                          com=_frozen_array(com, (3,), symbolic), inertia=_frozen_array(inertia, (3, 3), symbolic),
+                          is_symbolic=_inertia.is_symbolic(*fields.values(), com, inertia))
         self._check_physical(where)
+
 
     def _check_physical(self, where):
         if isinstance(self.inertia, np.ndarray) and not isinstance(self.mass, sp.Basic):

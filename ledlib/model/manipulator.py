@@ -1,24 +1,31 @@
-"""The model: :class:`Link` (one DH row with its mass properties) and :class:`Manipulator`.
+"""The model of a whole arm: :class:`Manipulator`, links in order from the base, and gravity.
 
-Parameters may be floats or sympy expressions (for :mod:`ledlib.symbolic`); numeric
-methods need numbers and say so otherwise. Joints are numbered from 1 where a person reads
-them (``lock(2)``, ``pseudo_inertia(1)``); array positions are 0-based, so joint j is
-``q[j - 1]``.
+An immutable value: ``lock``, ``with_payload`` and ``replace_link`` return new models, so the
+numeric arrays derived from one (its :class:`~ledlib.dynamics.chain.NumericChain`) are cached
+safely. Its methods are the checked entry points to the kernels of :mod:`ledlib.dynamics`.
+Parameters may be floats or sympy expressions (:mod:`ledlib.symbolic`). Joints are numbered
+from 1 where a person reads them (``lock(2)``); array positions are 0-based: joint j is ``q[j - 1]``.
 """
-
 
 import numpy as np
 import sympy as sp
 
+from ..dynamics import lagrange_euler, newton_euler
+from ..dynamics.chain import NumericChain
 from ..errors import LedlibError
+from ..validate import joint_arrays
 from . import inertia as _inertia
-from .link import Link, _scalar, _vector
+from .link import Immutable, Link, _frozen_array, _scalar, _vector
 
 #: Samples per call of a numeric kernel: small enough that its work arrays stay in cache.
 SAMPLE_BLOCK = 4096
 
 
-class Manipulator:
+def _is_whole(value):
+    return isinstance(value, (int, np.integer)) and not isinstance(value, bool)
+
+
+class Manipulator(Immutable):
     """An open-chain manipulator: links in order from the base, and gravity.
 
     Parameters
@@ -33,10 +40,9 @@ class Manipulator:
 
     Notes
     -----
-    The paper writes ``T = D(q) q̈ + h(q, q̇) + C(q)`` (eq 4): **C is the gravity vector**,
-    not the Coriolis matrix of many other libraries; Coriolis and centrifugal terms are h.
-    Links with ``joint="fixed"`` are rigidly attached to the link before them: the dynamics
-    lumps each into the previous moving link by ``J ← J + A J_fixed A^T``.
+    ``T = D(q) q̈ + h(q, q̇) + C(q)`` (eq 4): **C is the gravity vector**, not the Coriolis
+    matrix of many other libraries. A ``joint="fixed"`` link is lumped into the moving link
+    before it, ``J ← J + A J_fixed Aᵀ``.
 
     Examples
     --------
@@ -48,26 +54,28 @@ class Manipulator:
     (10, 4, 4)
     """
 
+    CHANGE = ("build a changed model with robot.replace_link(number, ...), robot.with_payload(...), "
+              "robot.lock(...) or Manipulator(links, ...)")
+
     def __init__(self, links, gravity=(0.0, 0.0, -9.81), joint_numbers=None):
-        self.links = tuple(links)
-        if not self.links:
+        if isinstance(links, (str, bytes, Link)) or not hasattr(links, "__iter__"):
+            raise LedlibError(f"Manipulator: links must be a sequence of ledlib.Link, got {type(links).__name__}")
+        links = tuple(links)
+        if not links:
             raise LedlibError("a Manipulator needs at least one link")
-        for i, link in enumerate(self.links, start=1):
+        for i, link in enumerate(links, start=1):
             if not isinstance(link, Link):
-                raise LedlibError(f"link {i}: expected a ledlib.Link, got {type(link).__name__}")
-        self.gravity = _vector(gravity, "Manipulator", "gravity", (3,))
-        if not _inertia.is_symbolic(self.gravity):
-            self.gravity = np.array(self.gravity, dtype=float)
-        self.n = sum(link.moves for link in self.links)
-        numbers = tuple(range(1, self.n + 1)) if joint_numbers is None else tuple(joint_numbers)
-        if (len(numbers) != self.n or len(set(numbers)) != len(numbers)
-                or not all(isinstance(j, (int, np.integer)) and not isinstance(j, bool) and j >= 1 for j in numbers)):
-            raise LedlibError(f"joint_numbers {numbers}: expected {self.n} distinct whole numbers >= 1, "
+                raise LedlibError(f"Manipulator: link {i}: expected a ledlib.Link, got {type(link).__name__}")
+        gravity = _vector(gravity, "Manipulator", "gravity", (3,))
+        gravity = tuple(gravity) if _inertia.is_symbolic(gravity) else _frozen_array(gravity, (3,), False)
+        n = sum(link.moves for link in links)
+        numbers = tuple(range(1, n + 1)) if joint_numbers is None else tuple(joint_numbers)
+        if len(numbers) != n or len(set(numbers)) != n or not all(_is_whole(j) and j >= 1 for j in numbers):
+            raise LedlibError(f"joint_numbers {numbers}: expected {n} distinct whole numbers >= 1, "
                               f"one per moving joint")
-        numbers = tuple(int(j) for j in numbers)
-        self.joint_numbers = numbers
-        self.is_symbolic = any(link.is_symbolic for link in self.links) or _inertia.is_symbolic(self.gravity)
-        self._chain = None
+        vars(self).update(links=links, gravity=gravity, n=n, joint_numbers=tuple(int(j) for j in numbers),
+                          is_symbolic=any(link.is_symbolic for link in links) or _inertia.is_symbolic(gravity),
+                          _chain=None)
 
     # -- model changes -------------------------------------------------------------------
     def lock(self, joint, at):
@@ -90,11 +98,10 @@ class Manipulator:
         >>> locked.lock(3, at=0.0).joint_numbers
         (1, 4)
         """
-        joints = ", ".join(map(str, self.joint_numbers)) or "none"
-        if isinstance(joint, bool) or not isinstance(joint, (int, np.integer)):
-            raise LedlibError(f"lock: joint {joint!r} is not a whole number: this robot's joints are {joints}")
-        if joint not in self.joint_numbers:
-            raise LedlibError(f"lock: joint {joint!r} is out of range: this robot's joints are {joints}")
+        if not _is_whole(joint) or joint not in self.joint_numbers:
+            what = "is out of range" if _is_whole(joint) else "is not a whole number"
+            raise LedlibError(f"lock: joint {joint!r} {what}: this robot's joints are "
+                              f"{', '.join(map(str, self.joint_numbers)) or 'none'}")
         position = self.joint_numbers.index(joint)
         at = _scalar(at, "lock", "at")
         index = [i for i, link in enumerate(self.links) if link.moves][position]
@@ -127,27 +134,39 @@ class Manipulator:
             raise LedlibError(f"with_payload: field 'mass': payload {mass} kg is negative")
         com = _vector(com, "with_payload", "com", (3,))
         last = self.links[-1]
-        total_mass = last.mass + mass
-        if total_mass == 0:
-            return Manipulator(self.links, gravity=list(self.gravity), joint_numbers=self.joint_numbers)
-        # pseudo-inertias add; recover mass properties of the sum
-        new_com = [(last.mass * c0 + mass * c1) / total_mass for c0, c1 in zip(last.com, com, strict=True)]
-        inertia = [[last.inertia[i, j] for j in range(3)] for i in range(3)]
-        for body_mass, c in ((last.mass, list(last.com)), (mass, com)):
-            r = [ci - ni for ci, ni in zip(c, new_com, strict=True)]
-            r2 = sum(x * x for x in r)
-            for i in range(3):
-                for j in range(3):
-                    inertia[i][j] += body_mass * ((r2 if i == j else 0) - r[i] * r[j])
-        links = [*list(self.links[:-1]), last.replace(mass=total_mass, com=new_com, inertia=inertia)]
+        if mass == 0 or last.mass + mass == 0:  # nothing to add (safe to share: the model is immutable)
+            return self
+        total_mass, new_com, inertia = _inertia.with_point_mass(last.mass, list(last.com), last.inertia, mass, com)
+        return self.replace_link(len(self.links), mass=total_mass, com=new_com, inertia=inertia)
+
+    def replace_link(self, number, **changes):
+        """A new Manipulator with link ``number`` (from 1, fixed links counted) changed by :meth:`Link.replace`.
+
+        Parameters
+        ----------
+        number : int
+            1..L.
+        **changes
+            Constructor arguments of :class:`Link` (``mass=`` kg, ``a=`` m, ...).
+
+        Examples
+        --------
+        >>> from ledlib import paper_arm
+        >>> robot = paper_arm()
+        >>> heavy = robot.replace_link(2, mass=50.0)
+        >>> heavy.links[1].mass, robot.links[1].mass
+        (50.0, 5.0)
+        """
+        self._check_link_number(number, "replace_link")
+        links = list(self.links)
+        links[number - 1] = links[number - 1].replace(**changes)
         return Manipulator(links, gravity=list(self.gravity), joint_numbers=self.joint_numbers)
 
     # -- kinematics and inertia --------------------------------------------------------
     def chain(self):
         """The numeric arrays the dynamics uses (:class:`ledlib.dynamics.chain.NumericChain`)."""
-        if self._chain is None:
-            from ..dynamics.chain import NumericChain
-            self._chain = NumericChain(self)
+        if self._chain is None:  # safe to cache: the model cannot change
+            vars(self)["_chain"] = NumericChain(self)
         return self._chain
 
     def pseudo_inertia(self, i):
@@ -157,9 +176,12 @@ class Manipulator:
         >>> paper_arm(masses=(1, 2, 3, 4), lengths=(1, 1, 1, 1)).pseudo_inertia(2)[0].tolist()
         [0.6666666666666666, 0.0, 0.0, -1.0]
         """
-        if isinstance(i, bool) or not isinstance(i, (int, np.integer)) or not 1 <= i <= len(self.links):
-            raise LedlibError(f"pseudo_inertia: link {i!r} is out of range: this robot has links 1..{len(self.links)}")
+        self._check_link_number(i, "pseudo_inertia")
         return self.links[i - 1].pseudo_inertia()
+
+    def _check_link_number(self, number, where):
+        if not _is_whole(number) or not 1 <= number <= len(self.links):
+            raise LedlibError(f"{where}: link {number!r} is out of range: this robot has links 1..{len(self.links)}")
 
     def fkine(self, q):
         """Forward kinematics: T_0^i of every frame.
@@ -206,7 +228,6 @@ class Manipulator:
         >>> bool(np.allclose(D, D.T)), bool(np.all(np.linalg.eigvalsh(D) > 0))
         (True, True)
         """
-        from ..dynamics import lagrange_euler
         return self._apply(lagrange_euler.inertia_matrix, q)
 
     def velocity_terms(self, q, qd):
@@ -228,7 +249,6 @@ class Manipulator:
         >>> paper_arm().velocity_terms([0, 0.5, 0, 0], [0, 0, 0, 0]).tolist()
         [0.0, 0.0, 0.0, 0.0]
         """
-        from ..dynamics import lagrange_euler
         return self._apply(lagrange_euler.velocity_terms, q, qd)
 
     def gravity_terms(self, q):
@@ -250,7 +270,6 @@ class Manipulator:
         >>> bool(abs(C[0]) < 1e-12)  # joint 1's axis is vertical: no gravity torque
         True
         """
-        from ..dynamics import lagrange_euler
         return self._apply(lagrange_euler.gravity_terms, q)
 
     def u_matrices(self, q):
@@ -267,7 +286,6 @@ class Manipulator:
         >>> paper_arm().u_matrices([0, 0, 0, 0]).shape
         (4, 4, 4, 4)
         """
-        from ..dynamics import lagrange_euler
         return self._apply(lagrange_euler.u_matrices, q)
 
     def u2_matrices(self, q):
@@ -284,7 +302,6 @@ class Manipulator:
         >>> paper_arm().u2_matrices([0, 0, 0, 0]).shape
         (4, 4, 4, 4, 4)
         """
-        from ..dynamics import lagrange_euler
         return self._apply(lagrange_euler.u2_matrices, q)
 
     def christoffel(self, q):
@@ -302,7 +319,6 @@ class Manipulator:
         >>> bool(np.allclose(H, H.transpose(0, 2, 1)))
         True
         """
-        from ..dynamics import lagrange_euler
         return self._apply(lagrange_euler.christoffel, q)
 
     def inverse_dynamics(self, q, qd, qdd, method="lagrange-euler"):
@@ -331,10 +347,8 @@ class Manipulator:
         True
         """
         if method == "lagrange-euler":
-            from ..dynamics import lagrange_euler
             return self._apply(lagrange_euler.inverse_dynamics, q, qd, qdd)
         if method == "newton-euler":
-            from ..dynamics import newton_euler
             return self._apply(newton_euler.inverse_dynamics, q, qd, qdd)
         raise LedlibError(f"inverse_dynamics: method {method!r} is not 'lagrange-euler' or 'newton-euler'")
 
@@ -365,37 +379,21 @@ class Manipulator:
         >>> robot.forward_dynamics(q, qd, tau).round(9).tolist()
         [0.3, 0.1, -2.0, 1.0]
         """
-        from ..dynamics import newton_euler
         qdd = self._apply(newton_euler.forward_dynamics, q, qd, tau, names=("q", "qd", "tau"))
-        singular = np.flatnonzero(np.isnan(np.atleast_2d(qdd)).any(axis=1))
-        if singular.size:
-            first = np.atleast_2d(np.asarray(q, dtype=float))[singular[0]]
-            raise LedlibError(
-                f"forward_dynamics: D(q) is singular at {singular.size} sample(s), the first at index "
-                f"{singular[0]}, q = {np.round(first, 6).tolist()} rad: some joint moves no mass there "
-                f"(e.g. rod links all on joint 1's axis)")
+        if problem := newton_euler.non_finite_samples(self.chain(), np.atleast_2d(np.asarray(q, dtype=float)),
+                                                      np.atleast_2d(qdd)):
+            raise LedlibError(f"forward_dynamics: {problem}")
         return qdd
 
     def _apply(self, function, q, *rates, names=("q", "qd", "qdd")):
-        """Check the inputs, run a numeric kernel over blocks of samples, undo the batching."""
+        """Check the inputs (:func:`ledlib.validate.joint_arrays`), run a kernel, undo the batching."""
         chain = self.chain()
         if chain.n == 0 and function is not type(chain).frames:
             raise LedlibError(f"{self!r} has no moving joints: there are no joint-space dynamics to compute")
-        inputs = (q, *rates)
-        batches = [chain.batch(x, name) for x, name in zip(inputs, names, strict=False)]
-        if len({(b.shape, single) for b, single in batches}) > 1:  # (n,) and (1, n) differ too
-            given = ", ".join(f"{name} {np.shape(x)}" for x, name in zip(inputs, names, strict=False))
-            raise LedlibError(f"mismatched shapes: {given}; all must be (n,) or the same (N, n)")
-        arrays = [b for b, _ in batches]
-        # cache-sized blocks of samples: each kernel call is vectorised over one block
-        count = len(arrays[0])
-        result = function(chain, *(x[:SAMPLE_BLOCK] for x in arrays))
-        if count > SAMPLE_BLOCK:
-            first, result = result, np.empty((count, *result.shape[1:]))
-            result[:SAMPLE_BLOCK] = first
-            for start in range(SAMPLE_BLOCK, count, SAMPLE_BLOCK):
-                result[start:start + SAMPLE_BLOCK] = function(chain, *(x[start:start + SAMPLE_BLOCK] for x in arrays))
-        return result[0] if batches[0][1] else result
+        arrays, single = joint_arrays((q, *rates), names[:1 + len(rates)], chain.n,
+                                      columns=[f"joint {j}" for j in self.joint_numbers])
+        result = chain.in_blocks(function, arrays, SAMPLE_BLOCK)
+        return result[0] if single else result
 
     def __repr__(self):
         kinds = "".join({"revolute": "R", "prismatic": "P", "fixed": "F"}[link.joint] for link in self.links)

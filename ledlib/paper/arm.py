@@ -24,6 +24,7 @@ from ..model.inertia import rod
 from ..model.link import Link
 from ..model.manipulator import Manipulator
 from ..symbolic import closed_form
+from ..validate import real_number
 
 PAPER_ARM_FILE = DATA_DIR / "robots" / "paper_arm.toml"
 
@@ -34,6 +35,19 @@ def _negative_or_zero(value, allow_zero=False):
     if not value.is_number:
         return bool(value.is_negative) or (not allow_zero and bool(value.is_zero))
     return float(value) < 0 or (not allow_zero and float(value) == 0)
+
+
+def _parameter(value, name):
+    """A sympy expression as it is, else a finite real number (:func:`ledlib.validate.real_number`)."""
+    return value if isinstance(value, sp.Basic) else real_number(value, name, "paper_arm")
+
+
+def _four(values, name):
+    if isinstance(values, (str, bytes)) or not hasattr(values, "__len__"):
+        raise LedlibError(f"paper_arm: {name} must be a sequence of 4 numbers, got {values!r}")
+    return [_parameter(v, f"{name}, link {i}") for i, v in enumerate(values, start=1)]
+
+
 _AXES = ("-y", "-x", "-x", "-x")
 
 
@@ -71,9 +85,10 @@ def paper_arm(masses=None, lengths=None, payload=0.0, gravity=9.81):
         doc, _ = read_toml(PAPER_ARM_FILE)
         masses = masses if masses is not None else [link["mass_kg"] for link in doc["links"]]
         lengths = lengths if lengths is not None else [link["length_m"] for link in doc["links"]]
-    masses, lengths = list(masses), list(lengths)
+    masses, lengths = _four(masses, "masses"), _four(lengths, "lengths")
     if len(masses) != 4 or len(lengths) != 4:
         raise LedlibError(f"paper_arm: needs 4 masses and 4 lengths, got {len(masses)} and {len(lengths)}")
+    payload, gravity = _parameter(payload, "payload"), _parameter(gravity, "gravity")
     if _negative_or_zero(gravity, allow_zero=True):
         raise LedlibError(f"paper_arm: gravity g = {gravity} m/s² is negative: gravity is (0, 0, -g), g >= 0")
     links = []

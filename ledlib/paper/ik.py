@@ -27,6 +27,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import LedlibError
+from ..validate import real_number, sample_array
+
+_XYZ = ("x", "y", "z")
 
 
 @dataclass(frozen=True)
@@ -77,17 +80,6 @@ def arm_geometry(robot):
             raise LedlibError(f"ik: {where}: field '{field}' is {value:.6g}, the closed-form IK needs {wanted:.6g} "
                               f"(paper arm structure: vertical joint 1, parallel pitch joints 2-4)")
     return ArmGeometry(float(links[0].d), float(links[1].a), float(links[2].a), float(links[3].a))
-
-
-def _as_samples(values, name, where):
-    array = np.asarray(values, dtype=float)
-    single = array.ndim == 1
-    array = np.atleast_2d(array)
-    if array.ndim != 2 or array.shape[1] != 3:
-        raise LedlibError(f"{where}: {name} must be (3,) or (N, 3), got shape {np.shape(values)}")
-    if not np.all(np.isfinite(array)):
-        raise LedlibError(f"{where}: {name} has non-finite values")
-    return array, single
 
 
 def _sample_name(names, k, count):
@@ -172,10 +164,12 @@ def _base_yaw(p, pd, pdd):
     return q1, q1d, q1dd, r, rd, rdd
 
 
-def _rates_or_zero(rates, p):
+def _rates_or_zero(rates, p, name, where):
     if rates is None:
         return np.zeros_like(p)
-    array = np.asarray(rates, dtype=float).reshape(p.shape)
+    array, _ = sample_array(rates, 3, name, columns=_XYZ, where=where)
+    if array.shape != p.shape:
+        raise LedlibError(f"{where}: {name} has {len(array)} samples, p has {len(p)}: give one rate per point")
     return array
 
 
@@ -192,8 +186,8 @@ def _tool_samples(robot, p, pd, pdd, names, where):
     """What both solvers start from: the arm's geometry, the tool samples (N, 3) with their
     rates, whether one sample was given, and joint 1's solution with the horizontal reach."""
     geo = arm_geometry(robot)
-    p, single = _as_samples(p, "p", where)
-    pd, pdd = _rates_or_zero(pd, p), _rates_or_zero(pdd, p)
+    p, single = sample_array(p, 3, "p", columns=_XYZ, where=where)
+    pd, pdd = _rates_or_zero(pd, p, "pd", where), _rates_or_zero(pdd, p, "pdd", where)
     yaw = _base_yaw(p, pd, pdd)
     _check_axis(yaw[3], p, names, where)
     return geo, p, single, pd, pdd, yaw
@@ -251,6 +245,7 @@ wrist point from joint 2 too far: 1.2093 m > 0.7500 m
     where = "ik"
     if elbow not in ("up", "down"):
         raise LedlibError(f"{where}: elbow {elbow!r} is not 'up' or 'down'")
+    pitch = real_number(pitch, "pitch", where)
     geo, p, single, pd, pdd, (q1, q1d, q1dd, r, rd, rdd) = _tool_samples(robot, p, pd, pdd, names, where)
     u = r - geo.a4 * np.cos(pitch)
     v = p[:, 2] - geo.d1 - geo.a4 * np.sin(pitch)
@@ -310,7 +305,7 @@ def solve_locked(robot, p, q2_locked, pd=None, pdd=None, wrist="down", names=Non
     if wrist not in ("up", "down"):
         raise LedlibError(f"{where}: wrist {wrist!r} is not 'up' or 'down'")
     geo, p, single, pd, pdd, (q1, q1d, q1dd, r, rd, rdd) = _tool_samples(robot, p, pd, pdd, names, where)
-    th2 = float(q2_locked)
+    th2 = real_number(q2_locked, "q2_locked", where)
     u = r - geo.a2 * np.cos(th2)
     v = p[:, 2] - geo.d1 - geo.a2 * np.sin(th2)
     sign = -1.0 if wrist == "down" else 1.0

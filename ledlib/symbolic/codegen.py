@@ -10,6 +10,7 @@ import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
 
 from ..errors import LedlibError
+from ..validate import joint_arrays, real_array
 
 #: Samples per block in the generated numpy code: temporaries of this size stay in cache.
 BLOCK = 4096
@@ -109,21 +110,11 @@ class NumericClosedForm:
         return self._functions[kind]
 
     def _arrays(self, arrays, names):
-        out = []
-        for x, name in zip(arrays, names, strict=True):
-            try:
-                a = np.asarray(x, dtype=float)
-            except (TypeError, ValueError):
-                raise LedlibError(f"{name} is not an array of numbers: {x!r}") from None
-            if a.ndim not in (1, 2) or a.shape[-1] != self.n:
-                raise LedlibError(f"{name} has shape {a.shape}: expected ({self.n},) or (N, {self.n}) "
-                                  f"for a model with {self.n} moving joints")
-            out.append(a)
-        shapes = {a.shape for a in out}
-        if len(shapes) > 1:
-            given = ", ".join(f"{name} {a.shape}" for a, name in zip(out, names, strict=True))
-            raise LedlibError(f"mismatched shapes: {given}; all must be (n,) or the same (N, n)")
-        return out
+        """The joint arrays checked as everywhere (:func:`ledlib.validate.joint_arrays`), (n,) kept (n,)."""
+        checked, single = joint_arrays(arrays, names, self.n,
+                                       columns=[f"joint {s.name[1:]}" if s.name[1:].isdigit() else s.name
+                                                for s in self.cf.q])
+        return [a[0] for a in checked] if single else checked
 
     def _parameters(self, kind, needed, values, batch):
         """The needed parameter values as float arrays of shape () or (N,), and the sample shape.
@@ -137,12 +128,7 @@ class NumericClosedForm:
         if missing or unknown:
             raise LedlibError(f"{kind}: parameters missing {missing}, unknown {unknown}; this model takes "
                               f"{list(self.parameters)}")
-        arrays = {}
-        for p in values:
-            try:
-                arrays[p] = np.asarray(values[p], dtype=float)
-            except (TypeError, ValueError):
-                raise LedlibError(f"{kind}: parameter {p}={values[p]!r} is not a number") from None
+        arrays = {p: real_array(values[p], f"parameter {p}", kind) for p in values}
         if batch:
             N, source = batch[0], f"q has {batch[0]} samples"
         else:
