@@ -26,6 +26,7 @@ import warnings
 
 from ..errors import LedlibError
 from ..files import read_toml
+from ..validate import file_number, file_numbers
 from .inertia import box_section, rod
 from .link import Link
 from .manipulator import Manipulator
@@ -39,29 +40,6 @@ _SHAPES = {
 _OPTIONAL = ("name", "physical_check", "note")
 #: Link's field names in its messages -> the file's keys.
 _FILE_KEYS = {"mass": "mass_kg", "com": "com_m", "inertia": "inertia_kg_m2"}
-
-
-def _number(entry, key, where):
-    value = entry[key]
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise LedlibError(f"{where}: field '{key}': {value!r} is not a number")
-    if not math.isfinite(value):
-        raise LedlibError(f"{where}: field '{key}': {value} is not finite")
-    return float(value)
-
-
-def _numbers(entry, key, where, shape):
-    """A nested list of numbers of the given shape (3,) or (3, 3), as lists of floats."""
-    value = entry[key]
-
-    def fits(x, dims):
-        return not dims or (isinstance(x, list) and len(x) == dims[0] and all(fits(y, dims[1:]) for y in x))
-
-    if not fits(value, shape):
-        raise LedlibError(f"{where}: field '{key}': expected {' x '.join(map(str, shape))} numbers, got {value!r}")
-    if len(shape) == 1:
-        return [_number({key: x}, key, where) for x in value]
-    return [[_number({key: x}, key, where) for x in row] for row in value]
 
 
 def _located(where, message):
@@ -86,20 +64,21 @@ def _link(entry, where):
     if unknown:
         raise LedlibError(f"{where}: unknown field{'s' if len(unknown) > 1 else ''} {', '.join(map(repr, unknown))}"
                           f" for shape {shape!r} (allowed: {', '.join(required + _OPTIONAL)})")
-    dh = dict(a=_number(entry, "a_m", where), alpha=math.radians(_number(entry, "alpha_deg", where)),
-              d=_number(entry, "d_m", where), theta=math.radians(_number(entry, "theta_deg", where)))
+    dh = dict(a=file_number(entry, "a_m", where), alpha=math.radians(file_number(entry, "alpha_deg", where)),
+              d=file_number(entry, "d_m", where), theta=math.radians(file_number(entry, "theta_deg", where)))
     try:
         if shape == "rod":
-            mass, length = _number(entry, "mass_kg", where), _number(entry, "length_m", where)
+            mass, length = file_number(entry, "mass_kg", where), file_number(entry, "length_m", where)
             if length <= 0:
                 raise LedlibError(f"{where}: field 'length_m': {length} m is not positive")
             com, inertia = rod(mass, length, entry["axis"])
         elif shape == "box_section":
-            mass, com, inertia = box_section(*(_number(entry, k, where) for k in _SHAPES[shape][:-1]),
+            mass, com, inertia = box_section(*(file_number(entry, k, where) for k in _SHAPES[shape][:-1]),
                                              axis=entry["axis"])
         else:
-            mass, com, inertia = (_number(entry, "mass_kg", where), _numbers(entry, "com_m", where, (3,)),
-                                  _numbers(entry, "inertia_kg_m2", where, (3, 3)))
+            mass = file_number(entry, "mass_kg", where)
+            com = file_numbers(entry["com_m"], (3,), "com_m", where)
+            inertia = file_numbers(entry["inertia_kg_m2"], (3, 3), "inertia_kg_m2", where)
     except ValueError as err:  # LedlibError included: one "file: link i" prefix, not two
         raise LedlibError(_located(where, err)) from None
     check = entry.get("physical_check", True)
@@ -146,7 +125,7 @@ def robot_from_dict(doc, source="robot"):
     gravity = doc.get("gravity_m_s2", [0.0, 0.0, -9.81])
     if not isinstance(gravity, list) or len(gravity) != 3:
         raise LedlibError(f"{source}: field 'gravity_m_s2': expected 3 numbers, got {gravity!r}")
-    gravity = [_number({"gravity_m_s2": g}, "gravity_m_s2", source) for g in gravity]
+    gravity = [file_number({"gravity_m_s2": g}, "gravity_m_s2", source) for g in gravity]
     return Manipulator(links, gravity=gravity)
 
 

@@ -13,6 +13,7 @@ import numpy as np
 
 from ..errors import LedlibError
 from ..files import read_toml
+from ..validate import file_number
 from .geometry import Obstacle
 
 CASES = ("1", "2", "direct")
@@ -92,19 +93,6 @@ class Workcell:
         return np.array([self.points[name] for name in names])
 
 
-def _number(table, key, where, positive=False, minimum=None):
-    if key not in table:
-        raise LedlibError(f"{where}: missing field '{key}'")
-    value = table[key]
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise LedlibError(f"{where}: field '{key}': {value!r} is not a finite number")
-    if positive and value <= 0:
-        raise LedlibError(f"{where}: field '{key}': {value} must be > 0")
-    if minimum is not None and value < minimum:
-        raise LedlibError(f"{where}: field '{key}': {value} must be >= {minimum}")
-    return float(value)
-
-
 def _require(table, key, where):
     if key not in table:
         raise LedlibError(f"{where}: missing field '{key}'")
@@ -167,8 +155,8 @@ def workcell_from_dict(doc, source="workcell"):
     missing = [name for name in required if name not in points_table]
     if missing:
         raise LedlibError(f"{source}: [points]: missing points {', '.join(map(repr, missing))}")
-    height = _number(doc, "working_height_m", source)
-    pitch = math.radians(_number(doc, "tool_pitch_deg", source))
+    height = file_number(doc, "working_height_m", source)
+    pitch = math.radians(file_number(doc, "tool_pitch_deg", source))
     points = {}
     for name, value in points_table.items():
         where = f"{source}: [points] entry '{name}'"
@@ -191,7 +179,7 @@ def workcell_from_dict(doc, source="workcell"):
     obstacle = Obstacle(str(table.get("name", "obstacle")),
                         _point(_require(table, "start_m", where), where, "start_m"),
                         _point(_require(table, "end_m", where), where, "end_m"),
-                        _number(table, "radius_m", where, positive=True))
+                        file_number(table, "radius_m", where, positive=True))
 
     where = f"{source}: [link_radii]"
     table = _table(doc, "link_radii", source)
@@ -199,7 +187,7 @@ def workcell_from_dict(doc, source="workcell"):
     radii = _require(table, "radius_m", where)
     if not isinstance(radii, list) or len(radii) != 4:
         raise LedlibError(f"{where}: field 'radius_m': expected 4 radii (links 1-4) in metres, got {radii!r}")
-    radii = np.array([_number({"radius_m": r}, "radius_m", where, positive=True) for r in radii])
+    radii = np.array([file_number({"radius_m": r}, "radius_m", where, positive=True) for r in radii])
 
     where = f"{source}: [time_law]"
     table = _table(doc, "time_law", source)
@@ -207,10 +195,10 @@ def workcell_from_dict(doc, source="workcell"):
     kind = _require(table, "kind", where)
     if kind != "quintic":
         raise LedlibError(f"{where}: field 'kind': {kind!r} is not 'quintic'")
-    time_law = TimeLaw(_number(table, "max_speed_m_s", where, positive=True),
-                       _number(table, "max_acceleration_m_s2", where, positive=True),
-                       _number(table, "min_segment_s", where, minimum=0.0),
-                       _number(table, "rate_hz", where, positive=True))
+    time_law = TimeLaw(file_number(table, "max_speed_m_s", where, positive=True),
+                       file_number(table, "max_acceleration_m_s2", where, positive=True),
+                       file_number(table, "min_segment_s", where, minimum=0.0),
+                       file_number(table, "rate_hz", where, positive=True))
 
     where = f"{source}: [route]"
     table = _table(doc, "route", source)
