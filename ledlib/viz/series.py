@@ -5,7 +5,6 @@ import numpy as np
 
 from ..errors import LedlibError
 
-JOINT_COLORS = ("C0", "C1", "C2", "C3")
 PART_STYLES = {"total T": dict(color="k", lw=1.8), "inertial D q̈": dict(color="C0", ls="--"),
                "velocity h": dict(color="C1", ls=":"), "gravity C": dict(color="C2", ls="-.")}
 
@@ -101,7 +100,7 @@ def plot_clearance(ax, t, clearances, spans=(), via=None):
     return lines
 
 
-def plot_joint_series(axes, t, series, ylabel, spans=(), via=None, joints=(1, 2, 3, 4), titles=None):
+def plot_joint_series(axes, t, series, ylabel, spans=(), via=None, joints=None, titles=None):
     """One panel per joint; each panel may hold several labelled series (e.g. T and its parts).
 
     Parameters
@@ -110,7 +109,7 @@ def plot_joint_series(axes, t, series, ylabel, spans=(), via=None, joints=(1, 2,
         One per joint in ``joints``.
     t : array_like, (N,)
         s.
-    series : dict of str to array_like (N, 4)
+    series : dict of str to array_like (N, n)
         Label → values per joint (column j−1 is joint j), in the unit of ``ylabel``. A label
         in :data:`PART_STYLES` gets its style.
     ylabel : str
@@ -119,8 +118,8 @@ def plot_joint_series(axes, t, series, ylabel, spans=(), via=None, joints=(1, 2,
         Shaded time spans, s.
     via : tuple of (times, names), optional
         Via-point markers.
-    joints : sequence of int
-        Which joints (numbered from 1) to draw.
+    joints : sequence of int, optional
+        Which joints (numbered from 1) to draw; all n columns by default.
     titles : sequence of str, optional
         Panel titles; ``"joint j"`` by default.
 
@@ -137,6 +136,9 @@ def plot_joint_series(axes, t, series, ylabel, spans=(), via=None, joints=(1, 2,
     >>> sorted(lines)[:2]
     [('total T', 1), ('total T', 2)]
     """
+    if joints is None:
+        first = next(iter(series.values()), np.zeros((0, len(axes))))
+        joints = range(1, np.shape(first)[-1] + 1)
     if len(axes) != len(joints):
         raise LedlibError(f"plot_joint_series: {len(axes)} axes for {len(joints)} joints")
     lines = {}
@@ -210,8 +212,8 @@ def plot_comparison(axes, names, metrics):
         One per metric.
     names : sequence of str
         Case labels.
-    metrics : dict of str to array_like (len(names), 4)
-        Metric title (with unit) → values per case and joint.
+    metrics : dict of str to array_like (len(names), n)
+        Metric title (with unit) → values per case and joint (column j−1 is joint j).
 
     Returns
     -------
@@ -228,10 +230,10 @@ def plot_comparison(axes, names, metrics):
     if len(axes) != len(metrics):
         raise LedlibError(f"plot_comparison: {len(axes)} axes for {len(metrics)} metrics")
     bars = []
-    joints = np.arange(1, 5)
     width = 0.8 / len(names)
     for ax, (title, values) in zip(axes, metrics.items(), strict=True):
         values = np.asarray(values, dtype=float)
+        joints = np.arange(1, values.shape[-1] + 1)
         for k, name in enumerate(names):
             bars.append(ax.bar(joints + (k - (len(names) - 1) / 2) * width, values[k], width, label=name))
         ax.set_xticks(joints, [f"joint {j}" for j in joints])
