@@ -1,4 +1,4 @@
-"""Closed-form dynamic coefficients D(q), h(q, q̇), C(q) in sympy, and fast numpy code from them.
+"""The derivation of closed-form D(q), h(q, q̇), C(q) from the energies, one small piece at a time.
 
 The paper (eqs 3, 4, 11–15) defines the coefficients by trace sums over the 4×4 matrices
 U_ij. Expanding those sums and then simplifying them is slow (about a minute for D of the
