@@ -12,6 +12,7 @@ import time
 import numpy as np
 import pandas as pd
 
+from .errors import LedlibError
 from .model.link import Link
 from .model.manipulator import Manipulator
 from .paper.arm import paper_arm, paper_arm_numeric, paper_arm_parameters
@@ -102,6 +103,14 @@ def _pinocchio_loop(robot, q, qd, qdd):
 def benchmark(samples=100_000, repeat=3):
     """Time inverse dynamics of the paper's arm by every available method.
 
+    Parameters
+    ----------
+    samples : int
+        Samples per timed call; refused up front (:func:`check_benchmark_size`) when not a
+        positive integer or when its arrays would not fit in the available memory.
+    repeat : int
+        Best of this many calls.
+
     Returns
     -------
     pandas.DataFrame
@@ -115,6 +124,7 @@ def benchmark(samples=100_000, repeat=3):
     >>> bool((table["max_rel_diff"] < 1e-9).all())
     True
     """
+    check_benchmark_size(samples, repeat)
     robot = paper_arm()
     q, qd, qdd = _motion(robot.n, samples)
     closed = paper_arm_numeric()
@@ -141,5 +151,94 @@ def benchmark(samples=100_000, repeat=3):
     return table[["method", "us_per_sample", "ratio_to_reference", "max_rel_diff"]]
 
 
+#: Memory :func:`benchmark` holds per sample at its peak, bytes: q, qd, qdd and the reference
+#: torques (4 float64 each, 128 B), one method's torques and the difference temporaries
+#: (96 B) and pinocchio's per-sample result arrays (about 120 B). Measured at 10^6 samples:
+#: 324 B (peak RSS) to 345 B (tracemalloc); rounded up.
+BYTES_PER_SAMPLE = 400
+#: What it holds whatever the count, bytes: the kernels' block temporaries (4096 samples a block)
+#: and the compiled closed form.
+FIXED_BYTES = 64 * 2**20
+#: The limit where the available memory cannot be read (no ``/proc/meminfo``), bytes.
+FALLBACK_LIMIT_BYTES = 4 * 2**30
+
+
+def benchmark_memory_bytes(samples):
+    """Rough peak memory of ``benchmark(samples)``, bytes (:data:`BYTES_PER_SAMPLE` a sample).
+
+    >>> round(benchmark_memory_bytes(10**8) / 1e9, 1)  # GB
+    40.1
+    """
+    return FIXED_BYTES + BYTES_PER_SAMPLE * int(samples)
+
+
+def available_memory_bytes(meminfo="/proc/meminfo"):
+    """The memory available to a new allocation, bytes: ``MemAvailable`` of ``/proc/meminfo``.
+
+    Returns None where the file or the field does not exist (not Linux).
+
+    >>> available_memory_bytes("/no/such/meminfo") is None
+    True
+    >>> import sys
+    >>> sys.platform != "linux" or available_memory_bytes() > 0
+    True
+    """
+    try:
+        with open(meminfo, encoding="ascii", errors="replace") as handle:
+            for line in handle:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024  # kB
+    except (OSError, ValueError, IndexError):
+        pass
+    return None
+
+
+def check_benchmark_size(samples, repeat=3):
+    """Refuse, before any work, counts that are not positive integers or arrays that would not fit.
+
+    Parameters
+    ----------
+    samples : int
+        Samples per timed call.
+    repeat : int
+        Best of this many calls (memory does not grow with it: one call's arrays live at a time).
+
+    Raises
+    ------
+    LedlibError
+        One line with the estimate (:func:`benchmark_memory_bytes`) and the memory available
+        (:func:`available_memory_bytes`, else :data:`FALLBACK_LIMIT_BYTES`), both in GB.
+
+    Examples
+    --------
+    >>> check_benchmark_size(1000)
+    >>> check_benchmark_size(10**15)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ledlib.errors.LedlibError: bench: 1000000000000000 samples need about 400000000.1 GB of memory, more than ...
+    """
+    for name, value in (("samples", samples), ("repeat", repeat)):
+        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
+            raise LedlibError(f"bench: {name} must be a positive whole number, got {value!r}")
+    need = benchmark_memory_bytes(samples)
+    available = available_memory_bytes()
+    limit, where = ((available, "available (MemAvailable in /proc/meminfo)") if available is not None
+                    else (FALLBACK_LIMIT_BYTES, "allowed where the available memory cannot be read"))
+    if need > limit:
+        raise LedlibError(f"bench: {samples} samples need about {need / 1e9:.1f} GB of memory, more than the "
+                          f"{limit / 1e9:.1f} GB {where}; use fewer --samples")
+
+
 def add_arguments(parser):
-    """Options of ``python -m ledlib bench``."""
+    """Add the options of ``python -m ledlib bench`` (``--samples``, ``--repeat``) to ``parser``.
+
+    The same as :func:`ledlib.cli.add_bench_arguments`.
+
+    >>> import argparse
+    >>> parser = argparse.ArgumentParser()
+    >>> add_arguments(parser)
+    >>> parser.parse_args(["--samples", "10"]).samples
+    10
+    """
+    from .cli import add_bench_arguments
+
+    add_bench_arguments(parser)

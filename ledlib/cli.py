@@ -1,13 +1,29 @@
 """The command line, ``python -m ledlib {bench,case} ...``: options, checks and exit statuses.
 
-Each sub-command's ``--help`` is plain text. A bad argument or file ends with one line
-``error: ...`` on standard error and exit status 2; Ctrl-C with one line and status 130.
+Each sub-command's ``--help`` is plain text. Every argument and file is checked before the slow
+work. A bad one ends with one line ``error: ...`` on standard error and exit status 2; Ctrl-C
+with one line and status 130; SIGTERM or SIGHUP with one line and status 128 + the signal number,
+after the cleanup ran (no temp file is left and an old output stays as it was).
 """
 
 import argparse
+import contextlib
+import os
+import signal
+import stat
 import sys
+import threading
 
 from .errors import LedlibError
+
+#: The exit statuses, as every ``--help`` lists them.
+EXIT_HELP = """\
+exit status:
+  0        done
+  2        a bad argument or file (one line "error: ..." on standard error)
+  130      interrupted by Ctrl-C
+  128+N    stopped by signal N: 143 SIGTERM, 129 SIGHUP, 141 SIGPIPE (standard output closed)
+"""
 
 CASE_HELP = """\
 Build one of the paper's section-5 cases on the workcell's route and print its summary:
@@ -20,15 +36,113 @@ limits, and the minimum clearance to the obstacle (time, link, segment).
 
 --csv writes one row per sample; the columns and their units are listed in the README
 (section "Command line"): t_s, q1.., qd1.., qdd1.., T1.., D11.. (row-major), h1.., C1..,
-clearance_m, joint2_locked.
+clearance_m, joint2_locked. A file is replaced atomically (an error or an interrupt leaves an
+old file as it was), a symbolic link is followed, a device or FIFO is written straight
+through, and '-' writes the CSV to standard output (the summary then goes to standard error).
 """
 
 BENCH_HELP = """\
 Time inverse dynamics of the paper's arm: microseconds per sample for ledlib's batched
 Newton-Euler and Lagrange-Euler and its compiled closed form, beside pinocchio's rnea called
 sample by sample in the same process, with every figure also given as a ratio to the first
-row (compare ratios between machines, not seconds).
+row (compare ratios between machines, not seconds). A --samples count whose arrays would not
+fit in the available memory is refused before anything runs.
 """
+
+#: The --move-time a what-if may ask for, s: shorter is below one sample, longer only fills memory.
+MOVE_TIME_RANGE_S = (0.001, 3600.0)
+#: The largest robot or workcell file read, bytes (the project's are a few kB).
+MAX_INPUT_BYTES = 1_000_000
+
+
+def _check_input(option, value):
+    """Refuse an input file that is not a regular file of sane size, naming the option.
+
+    A missing file is left to the loader (its own message). A device such as ``/dev/zero``
+    would be read without end, so only regular files pass.
+
+    >>> _check_input("--robot", "/dev/zero")
+    Traceback (most recent call last):
+    ledlib.errors.LedlibError: --robot /dev/zero: is not a regular file (a device, FIFO or socket)
+    """
+    from .files import resolve
+
+    try:
+        info = os.stat(resolve(value))
+    except FileNotFoundError:
+        return
+    except OSError as err:
+        raise LedlibError(f"{option} {value}: {err.strerror}") from None
+    if stat.S_ISDIR(info.st_mode):
+        raise LedlibError(f"{option} {value}: is a directory, not a TOML file")
+    if not stat.S_ISREG(info.st_mode):
+        raise LedlibError(f"{option} {value}: is not a regular file (a device, FIFO or socket)")
+    if info.st_size > MAX_INPUT_BYTES:
+        raise LedlibError(f"{option} {value}: is {info.st_size} bytes, more than the {MAX_INPUT_BYTES} "
+                          f"a robot or workcell TOML file may have")
+
+
+def _load(option, loader, value):
+    """``loader(value)`` with an unreadable file turned into a one-line error naming ``option``."""
+    _check_input(option, value)
+    try:
+        return loader(value)
+    except OSError as err:
+        raise LedlibError(f"{option} {value}: {err.strerror or err}") from None
+
+
+def check_csv_target(value, inputs=()):
+    """Every check of ``--csv PATH``, made before the slow computation; returns what is written.
+
+    Parameters
+    ----------
+    value : str
+        The ``--csv`` argument; ``"-"`` is standard output.
+    inputs : sequence of (str, str)
+        ``(option, path)`` of the input files, which the CSV may not overwrite.
+
+    Returns
+    -------
+    pathlib.Path or None
+        The file that will be written (symbolic links followed), None for standard output.
+
+    Raises
+    ------
+    LedlibError
+        One line naming the option and the path: empty, a directory, a missing folder, a
+        folder one cannot write to, a name too long, a block device (see
+        :func:`ledlib.files.check_output_path`), an input file, or an existing file of the
+        project's ``data/`` folder.
+
+    Examples
+    --------
+    >>> check_csv_target("-") is None
+    True
+    >>> check_csv_target("/no/such/folder/x.csv")
+    Traceback (most recent call last):
+    ledlib.errors.LedlibError: --csv /no/such/folder/x.csv: folder /no/such/folder does not exist
+    >>> check_csv_target("data/workcell.toml", [("--workcell", "data/workcell.toml")])
+    Traceback (most recent call last):
+    ledlib.errors.LedlibError: --csv data/workcell.toml: is the --workcell file; refusing to overwrite an input
+    """
+    from .files import DATA_DIR, check_output_path, resolve
+
+    if value == "-":
+        return None
+    if not value:
+        raise LedlibError("--csv: the path is empty; give a file name, or '-' for standard output")
+    try:
+        target = check_output_path(value)
+    except LedlibError as err:
+        raise LedlibError(f"--csv {err}") from None
+    for option, path in inputs:
+        with contextlib.suppress(OSError):
+            if target.exists() and os.path.samefile(target, resolve(path)):
+                raise LedlibError(f"--csv {value}: is the {option} file; refusing to overwrite an input")
+    if target.exists() and DATA_DIR.resolve() in target.parents:
+        raise LedlibError(f"--csv {value}: is the project's data file {target.relative_to(DATA_DIR.resolve())}; "
+                          f"refusing to overwrite it")
+    return target
 
 
 def add_case_arguments(parser):
@@ -43,14 +157,15 @@ def add_case_arguments(parser):
     from .cases import DEFAULT_ROBOT, DEFAULT_WORKCELL
     from .workcell import CASES
 
+    low, high = MOVE_TIME_RANGE_S
     parser.add_argument("case", choices=CASES, help="1: 7-P-9 all joints; 2: joint 2 locked 7->9; "
                         "direct: all joints 7->9 (collides)")
     parser.add_argument("--robot", default=DEFAULT_ROBOT, metavar="FILE", help=f"robot TOML (default {DEFAULT_ROBOT})")
     parser.add_argument("--workcell", default=DEFAULT_WORKCELL, metavar="FILE",
                         help=f"workcell TOML (default {DEFAULT_WORKCELL})")
     parser.add_argument("--move-time", type=float, default=None, metavar="S",
-                        help="duration of the case-specific part 7..9, s (default: from the time law); "
-                        "a what-if: the summary flags any tool limit it breaks")
+                        help=f"duration of the case-specific part 7..9, s, {low:g} to {high:g} (default: from "
+                        "the time law); a what-if: the summary flags any tool limit it breaks")
     parser.add_argument("--csv", default=None, metavar="PATH",
                         help="write one row per sample to this CSV file ('-' for standard output)")
 
@@ -58,8 +173,11 @@ def add_case_arguments(parser):
 def run_case(args):
     """Build the case, print its summary, write the CSV if asked; returns the exit status 0.
 
-    Raises :class:`LedlibError` (or ``OSError``) for a bad file or argument; :func:`main`
-    turns it into a one-line ``error: ...`` and exit status 2.
+    Every argument and file is checked first (:func:`check_csv_target`), then the case is
+    built. With ``--csv -`` the CSV goes to standard output and the summary to standard error.
+
+    Raises :class:`LedlibError` for a bad file or argument; :func:`main` turns it into a
+    one-line ``error: ...`` and exit status 2.
 
     >>> parser = argparse.ArgumentParser()
     >>> add_case_arguments(parser)
@@ -68,40 +186,68 @@ def run_case(args):
     minimum clearance -37.2 mm (COLLISION) at t = 5.42 s, link 2, segment 7->9 (tool over point 8)
     0
     """
-    from pathlib import Path
-
     from .cases import CSV_COLUMNS, build_case, summary, write_csv
     from .model.robot_file import load_robot
     from .workcell import load_workcell
 
-    robot = load_robot(args.robot)
-    workcell = load_workcell(args.workcell)
-    if args.csv:
-        target = Path(args.csv)
-        if target.is_dir():
-            raise LedlibError(f"--csv {args.csv}: is a directory, not a file path")
-        if not target.parent.is_dir():
-            raise LedlibError(f"--csv {args.csv}: folder {target.parent} does not exist")
+    low, high = MOVE_TIME_RANGE_S
+    if args.move_time is not None and not low <= args.move_time <= high:  # nan fails too
+        raise LedlibError(f"--move-time {args.move_time}: the move time must be from {low:g} s to {high:g} s")
+    if args.csv is not None:
+        check_csv_target(args.csv, [("--robot", args.robot), ("--workcell", args.workcell)])
+    robot = _load("--robot", load_robot, args.robot)
+    workcell = _load("--workcell", load_workcell, args.workcell)
     table = build_case(args.case, robot, workcell, move_time_s=args.move_time)
-    print(summary(table))
-    if args.csv:
-        out = write_csv(table, args.csv)
-        print(f"wrote {len(table.t)} rows x {len(CSV_COLUMNS)} columns to {out}")
+    to_stdout = args.csv == "-"
+    notes = sys.stderr if to_stdout else sys.stdout  # with --csv -, standard output is the CSV alone
+    print(summary(table), file=notes)
+    if args.csv is not None:
+        if to_stdout:
+            write_csv(table, sys.stdout)
+            sys.stdout.flush()
+            out = "standard output"
+        else:
+            try:
+                out = write_csv(table, args.csv)
+            except OSError as err:
+                raise LedlibError(f"--csv {args.csv}: could not write it: {err.strerror or err}") from None
+        print(f"wrote {len(table.t)} rows x {len(CSV_COLUMNS)} columns to {out}", file=notes)
     return 0
 
 
 def add_bench_arguments(parser):
-    """Options of ``python -m ledlib bench``."""
-    parser.add_argument("--samples", type=int, default=100_000, help="samples per timed call (default 100000)")
-    parser.add_argument("--repeat", type=int, default=3, help="best of this many calls (default 3)")
+    """Options of ``python -m ledlib bench``.
+
+    >>> parser = argparse.ArgumentParser()
+    >>> add_bench_arguments(parser)
+    >>> parser.parse_args(["--samples", "500"]).samples, parser.parse_args([]).repeat
+    (500, 3)
+    """
+    parser.add_argument("--samples", type=int, default=100_000, metavar="N",
+                        help="samples per timed call, a positive whole number (default 100000); refused "
+                        "if its arrays would not fit in the available memory")
+    parser.add_argument("--repeat", type=int, default=3, metavar="N",
+                        help="best of this many calls, a positive whole number (default 3)")
 
 
 def run_bench(args):
-    """Print the benchmark table; returns the exit status."""
-    from .bench import benchmark
+    """Print the benchmark table; returns the exit status 0.
 
-    if args.samples < 1 or args.repeat < 1:
-        raise LedlibError(f"bench: --samples and --repeat must be >= 1, got {args.samples} and {args.repeat}")
+    The counts and the memory they need are checked before anything is timed
+    (:func:`ledlib.bench.check_benchmark_size`).
+
+    >>> parser = argparse.ArgumentParser()
+    >>> add_bench_arguments(parser)
+    >>> run_bench(parser.parse_args(["--samples", "0"]))
+    Traceback (most recent call last):
+    ledlib.errors.LedlibError: bench: --samples must be a positive whole number, got 0
+    """
+    from .bench import benchmark, check_benchmark_size
+
+    for option, value in (("--samples", args.samples), ("--repeat", args.repeat)):
+        if value < 1:
+            raise LedlibError(f"bench: {option} must be a positive whole number, got {value}")
+    check_benchmark_size(args.samples, args.repeat)
     table = benchmark(args.samples, args.repeat)
     print(f"inverse dynamics of the paper arm, {args.samples} samples, best of {args.repeat}; "
           f"ratios to the first row")
@@ -123,23 +269,109 @@ def build_parser():
     10
     """
     parser = argparse.ArgumentParser(
-        prog="python -m ledlib", formatter_class=argparse.RawDescriptionHelpFormatter,
+        prog="python -m ledlib", formatter_class=argparse.RawDescriptionHelpFormatter, epilog=EXIT_HELP,
         description="ledlib, the workbook's library, from the command line. "
                     "Run 'python -m ledlib COMMAND --help' for a command's options.")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for name, (summary, description, add_arguments, run) in COMMANDS.items():
-        sub = commands.add_parser(name, help=summary, description=description,
+        sub = commands.add_parser(name, help=summary, description=description, epilog=EXIT_HELP,
                                   formatter_class=argparse.RawDescriptionHelpFormatter)
         add_arguments(sub)
         sub.set_defaults(run=run)
     return parser
 
 
-def main(argv=None):
-    """Parse the command line and run one sub-command; returns the exit status."""
-    args = build_parser().parse_args(argv)
+class Interrupted(BaseException):
+    """A SIGTERM or SIGHUP arrived: raised by the handler :func:`signals_raise` installs.
+
+    A ``BaseException`` like ``KeyboardInterrupt``, so ``except Exception`` does not catch it
+    and every cleanup on the way (a temp file's removal) runs.
+
+    >>> Interrupted(signal.SIGTERM).name
+    'SIGTERM'
+    """
+
+    def __init__(self, signum):
+        super().__init__(signum)
+        self.signum = int(signum)
+        self.name = signal.Signals(signum).name
+
+
+#: The signals :func:`main` turns into :class:`Interrupted` (where the platform has them).
+CAUGHT_SIGNALS = tuple(getattr(signal, name) for name in ("SIGTERM", "SIGHUP") if hasattr(signal, name))
+
+
+def _raise_interrupted(signum, frame):
+    for number in CAUGHT_SIGNALS:  # a second signal must not cut the cleanup short
+        signal.signal(number, signal.SIG_IGN)
+    raise Interrupted(signum)
+
+
+@contextlib.contextmanager
+def signals_raise():
+    """Within the block, SIGTERM and SIGHUP raise :class:`Interrupted`; the old handlers return after.
+
+    Outside the main thread (where Python cannot set handlers) it does nothing. Once one such
+    signal arrived, further ones are ignored until the block ends, so the cleanup finishes.
+
+    >>> with signals_raise():
+    ...     signal.getsignal(signal.SIGTERM) is _raise_interrupted
+    True
+    >>> signal.getsignal(signal.SIGTERM) is _raise_interrupted
+    False
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    old = {number: signal.signal(number, _raise_interrupted) for number in CAUGHT_SIGNALS}
     try:
-        return args.run(args) or 0
-    except (LedlibError, OSError) as err:
-        print(f"error: {err}", file=sys.stderr)
-        return 2
+        yield
+    finally:
+        for number, handler in old.items():
+            signal.signal(number, signal.SIG_DFL if handler is None else handler)
+
+
+def _one_line(err):
+    """The message of ``err`` on one line; an ``OSError`` as ``file: reason``."""
+    if isinstance(err, OSError) and err.strerror:
+        text = f"{err.filename}: {err.strerror}" if err.filename else err.strerror
+    else:
+        text = str(err) or type(err).__name__
+    return " ".join(text.split())
+
+
+def _quiet_stdout():
+    """After a broken pipe: point standard output at /dev/null so the exit flush cannot fail again."""
+    with contextlib.suppress(OSError, ValueError, AttributeError):
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+
+
+def main(argv=None):
+    """Parse the command line and run one sub-command; returns the exit status.
+
+    0 done; 2 a bad argument or file, with one line ``error: ...`` on standard error (argparse
+    exits with 2 itself for an unknown option or a malformed number); 130 Ctrl-C; 128 + N for
+    signal N (SIGTERM, SIGHUP, and SIGPIPE when standard output is closed early), each with one
+    line and never a traceback. SIGTERM and SIGHUP handlers are installed only while it runs.
+
+    >>> main(["case", "1", "--move-time", "nan"])
+    2
+    """
+    with signals_raise():
+        try:
+            args = build_parser().parse_args(argv)
+            return args.run(args) or 0
+        except BrokenPipeError:  # e.g. `... --csv - | head`: the reader is gone, nothing to say
+            _quiet_stdout()
+            return 128 + signal.SIGPIPE if hasattr(signal, "SIGPIPE") else 2
+        except (LedlibError, OSError) as err:
+            print(f"error: {_one_line(err)}", file=sys.stderr)
+            return 2
+        except KeyboardInterrupt:
+            print("error: interrupted", file=sys.stderr)
+            return 130
+        except Interrupted as stop:
+            print(f"error: interrupted by {stop.name}", file=sys.stderr)
+            return 128 + stop.signum

@@ -2,9 +2,15 @@
 
 ``data/`` sits at the repository root (the design fixes it); :func:`resolve` finds it from any
 working directory. Every reader and writer here names the file in its errors.
+:func:`check_output_path` refuses an output path before any slow work and
+:func:`write_text_safely` writes it: atomically for a file, straight through for a device or FIFO.
 """
 
+import contextlib
+import errno
 import os
+import stat
+import tempfile
 import tomllib
 from pathlib import Path
 
@@ -30,15 +36,51 @@ def resolve(path):
 
 
 def read_toml(path):
-    """Parse a TOML file; a missing or malformed file is a :class:`LedlibError` naming it."""
+    """Parse a TOML file; whatever is wrong with it is a one-line :class:`LedlibError` naming it.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        Looked up as :func:`resolve` says.
+
+    Returns
+    -------
+    doc : dict
+    path : pathlib.Path
+        The file that was read.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> bad = pathlib.Path(tempfile.mkdtemp()) / "latin1.toml"
+    >>> _ = bad.write_bytes(b'name = "Gr' + bytes([0xFC]) + b'n"')  # Latin-1, not UTF-8
+    >>> read_toml(bad)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ledlib.errors.LedlibError: .../latin1.toml: not UTF-8 text (byte 0xfc at position 10): TOML files are UTF-8
+    """
     path = resolve(path)
     try:
         with open(path, "rb") as handle:
-            return tomllib.load(handle), path
+            raw = handle.read()
     except FileNotFoundError:
         raise LedlibError(f"{path}: file not found") from None
+    except IsADirectoryError:
+        raise LedlibError(f"{path}: is a directory, not a TOML file") from None
+    except OSError as err:
+        raise LedlibError(f"{path}: cannot be read: {err.strerror or err}") from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as err:
+        raise LedlibError(f"{path}: not UTF-8 text (byte 0x{raw[err.start]:02x} at position {err.start}): "
+                          f"TOML files are UTF-8") from None
+    try:
+        return tomllib.loads(text), path
     except tomllib.TOMLDecodeError as err:
         raise LedlibError(f"{path}: not valid TOML: {err}") from None
+    except RecursionError:
+        raise LedlibError(f"{path}: nested too deeply to read (arrays or tables inside each other "
+                          f"hundreds of levels deep)") from None
 
 
 def _umask():
@@ -58,3 +100,178 @@ def _umask():
     mask = os.umask(0o022)
     os.umask(mask)
     return mask
+
+
+#: Prefix and suffix of the temp file beside an output: short, so any name the folder accepts works.
+TEMP_PREFIX, TEMP_SUFFIX = ".ledlib-", ".tmp"
+
+
+def _name_max(folder):
+    """The longest file name, bytes, that ``folder`` accepts (255 where the OS does not say)."""
+    try:
+        return os.pathconf(folder, "PC_NAME_MAX")
+    except (AttributeError, OSError, ValueError):
+        return 255
+
+
+def _output_target(path):
+    """``(target, info)``: the file writing ``path`` really writes (links followed) and its
+    ``os.stat`` result, or None when it does not exist yet. Raises :class:`LedlibError`."""
+    text = os.fspath(path)
+    if not text:
+        raise LedlibError("output path is empty: give a file name")
+    target = Path(os.path.realpath(text))
+    where = text if str(target) == os.path.abspath(text) else f"{text} (via links: {target})"
+    try:
+        info = os.stat(target)
+    except OSError as err:
+        if err.errno not in (errno.ENOENT, errno.ENAMETOOLONG):  # those two: the checks below say more
+            reasons = {errno.ELOOP: "a loop of symbolic links", errno.ENOTDIR: "a part of it is not a folder"}
+            raise LedlibError(f"{where}: {reasons.get(err.errno, err.strerror)}") from None
+        info = None
+    if info is not None and stat.S_ISDIR(info.st_mode):
+        raise LedlibError(f"{where}: is a directory, not a file path")
+    if text.endswith(("/", os.sep)):
+        raise LedlibError(f"{where}: ends with '/', so it names a folder, not a file")
+    if info is not None and not stat.S_ISREG(info.st_mode):
+        if stat.S_ISBLK(info.st_mode) or stat.S_ISSOCK(info.st_mode):
+            kind = "block device" if stat.S_ISBLK(info.st_mode) else "socket"
+            raise LedlibError(f"{where}: is a {kind}; only a file, a character device or a FIFO is written")
+        if not os.access(target, os.W_OK):
+            raise LedlibError(f"{where}: no permission to write to it")
+        return target, info
+    folder = target.parent
+    if not folder.exists():
+        raise LedlibError(f"{where}: folder {folder} does not exist")
+    if not folder.is_dir():
+        raise LedlibError(f"{where}: {folder} is not a folder")
+    size, limit = len(os.fsencode(target.name)), _name_max(folder)
+    if size > limit:
+        raise LedlibError(f"{where}: the file name is {size} bytes, longer than the {limit} folder {folder} allows")
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise LedlibError(f"{where}: cannot write to folder {folder} (no permission or a read-only file system)")
+    try:  # the real test (root passes os.access, yet /proc takes no new file): make the temp file once
+        descriptor, probe = tempfile.mkstemp(dir=folder, prefix=TEMP_PREFIX, suffix=TEMP_SUFFIX)
+    except OSError as err:
+        raise LedlibError(f"{where}: cannot create a file in folder {folder}: {err.strerror}") from None
+    try:
+        os.close(descriptor)
+    finally:
+        os.unlink(probe)
+    return target, info
+
+
+def check_output_path(path):
+    """Check that ``path`` can be written, before any slow work; returns the file really written.
+
+    Accepted: a new file in an existing folder one can write to, an existing regular file (its
+    folder must be writable too: the new content is written beside it and renamed over it), a
+    character device or FIFO one may write to (``/dev/null``, ``/dev/stdout``), and a symbolic
+    link to any of these (followed). Refused, each with a one-line :class:`LedlibError` naming
+    the path: an empty path, a directory, a missing folder, a folder one cannot write to, a
+    name longer than the folder allows, a loop of links, a block device and a socket. To be
+    sure the folder takes a new file, it makes and removes one empty temp file there.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The output path as the user gave it.
+
+    Returns
+    -------
+    pathlib.Path
+        The absolute path that :func:`write_text_safely` writes (symbolic links resolved).
+
+    Raises
+    ------
+    LedlibError
+        The path cannot be written; the message says why.
+
+    Examples
+    --------
+    >>> check_output_path("/dev/null")
+    PosixPath('/dev/null')
+    >>> folder = Path(tempfile.mkdtemp())
+    >>> check_output_path(folder / "out.csv") == folder.resolve() / "out.csv"
+    True
+    >>> check_output_path(folder / "no" / "out.csv")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ledlib.errors.LedlibError: .../no/out.csv: folder .../no does not exist
+    """
+    return _output_target(path)[0]
+
+
+def write_text_safely(path, write, *, encoding="utf-8"):
+    """Write a text output through ``write(handle)`` without damaging what is at ``path``.
+
+    * A new or existing regular file is written atomically: ``write`` fills a temp file
+      ``.ledlib-XXXXXXXX.tmp`` in the same folder, which is flushed to disk and then renamed
+      over ``path`` (``os.replace``). An error or an interrupt (an exception of any kind, Ctrl-C
+      included) on the way removes the temp file and leaves an old file as it was. A new file
+      gets the mode a plain ``open()`` gives it (``0o666`` less the umask), an existing file
+      keeps its mode (and, where allowed, its owner). Other hard links to an old file keep
+      the old content.
+    * A symbolic link is followed: its target is written as above and the link stays a link.
+    * A character device or FIFO (``/dev/null``, a named pipe) is written straight through:
+      no temp file, no rename; an error on the way leaves what was already written.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The output; checked first by :func:`check_output_path` (same errors).
+    write : callable
+        ``write(handle)`` writes the whole text to the open text handle (newlines untranslated).
+    encoding : str
+        Text encoding of the handle (default UTF-8).
+
+    Returns
+    -------
+    pathlib.Path
+        ``path`` as given.
+
+    Raises
+    ------
+    LedlibError
+        ``path`` cannot be written (see :func:`check_output_path`).
+    OSError
+        The write itself failed (disk full, ...); nothing is left behind.
+
+    Examples
+    --------
+    >>> folder = Path(tempfile.mkdtemp())
+    >>> out = write_text_safely(folder / "hello.txt", lambda handle: handle.write("hello\\n"))
+    >>> out.read_text(), [p.name for p in folder.iterdir()]
+    ('hello\\n', ['hello.txt'])
+    >>> def fail(handle):
+    ...     handle.write("half")
+    ...     raise OSError("disk full (simulated)")
+    >>> write_text_safely(out, fail)
+    Traceback (most recent call last):
+    OSError: disk full (simulated)
+    >>> out.read_text(), [p.name for p in folder.iterdir()]
+    ('hello\\n', ['hello.txt'])
+    >>> write_text_safely("/dev/null", lambda handle: handle.write("gone"))
+    PosixPath('/dev/null')
+    """
+    target, info = _output_target(path)
+    if info is not None and not stat.S_ISREG(info.st_mode):  # device or FIFO: no temp file, no rename
+        with open(target, "w", encoding=encoding, newline="") as handle:
+            write(handle)
+        return Path(path)
+    mode = stat.S_IMODE(info.st_mode) & 0o777 if info is not None else 0o666 & ~_umask()
+    descriptor, temp = tempfile.mkstemp(dir=target.parent, prefix=TEMP_PREFIX, suffix=TEMP_SUFFIX)
+    try:
+        with open(descriptor, "w", encoding=encoding, newline="") as handle:
+            write(handle)
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.chmod(temp, mode)  # mkstemp makes it 0600
+        if info is not None and hasattr(os, "chown"):
+            with contextlib.suppress(OSError):  # only root may give a file away: then keep the old owner
+                os.chown(temp, info.st_uid, info.st_gid)
+        os.replace(temp, target)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(temp)
+        raise
+    return Path(path)
