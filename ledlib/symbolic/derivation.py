@@ -81,7 +81,7 @@ class ClosedForm:
         Wall-clock time the derivation took, s.
     """
 
-    def __init__(self, robot, q, qd, qdd, D, link_D, C, V_parts, owners, seconds):
+    def __init__(self, robot, q, qd, qdd, D, link_D, C, V_parts, owners, seconds, short=shortest):
         self.robot = robot
         self.n = len(q)
         self.q, self.qd, self.qdd = q, qd, qdd
@@ -91,6 +91,7 @@ class ClosedForm:
         self._V_parts = V_parts
         self._owners = owners  # per body: 0-based position of the moving link it belongs to
         self._gamma = {}
+        self._short = short  # how each piece is simplified (not at all with simplify=False)
         start = time.perf_counter()
         self.h = sp.Matrix([self._h_row(i) for i in range(self.n)])
         self.seconds = seconds + time.perf_counter() - start
@@ -108,7 +109,7 @@ class ClosedForm:
             for shares in self._link_D:
                 piece = (sp.diff(self._d(shares, i, k), q[m]) + sp.diff(self._d(shares, i, m), q[k])
                          - sp.diff(self._d(shares, k, m), q[i])) / 2
-                total += shortest(piece)
+                total += self._short(piece)
             self._gamma[key] = total
         return self._gamma[key]
 
@@ -192,7 +193,7 @@ class ClosedForm:
         g*l4*m4*cos(q2 + q3 + q4)/2
         """
         self._check_positions("gravity_term", j=j, i=i)
-        return sum((shortest(sp.diff(v, self.q[i - 1])) for v, owner in zip(self._V_parts, self._owners, strict=True)
+        return sum((self._short(sp.diff(v, self.q[i - 1])) for v, owner in zip(self._V_parts, self._owners, strict=True)
                     if owner == j - 1), sp.Integer(0))
 
     def _check_positions(self, where, **indices):
@@ -230,6 +231,10 @@ class ClosedForm:
         return f"ClosedForm(n={self.n}, joints={self.robot.joint_numbers}, parameters={self.parameters})"
 
 
+def _as_is(expr):
+    return expr
+
+
 def _rotation(theta, alpha):
     ct, st, ca, sa = sp.cos(theta), sp.sin(theta), sp.cos(alpha), sp.sin(alpha)
     return sp.Matrix([[ct, -st * ca, st * sa], [st, ct * ca, -ct * sa], [0, sa, ca]])
@@ -252,7 +257,7 @@ def _joint_symbols(robot):
     return q, qd, qdd
 
 
-def closed_form(robot):
+def closed_form(robot, simplify=True):
     """Derive D(q), h(q, q̇) and C(q) of ``robot`` in closed form.
 
     Parameters
@@ -261,6 +266,12 @@ def closed_form(robot):
         Any open chain; parameters may be numbers or sympy expressions, gravity too
         (``paper_arm(gravity=sp.Symbol("g", positive=True))``). Floats are made exact first
         (:func:`exact`). A locked model (``robot.lock(2, at=...)``) works the same way.
+    simplify : bool
+        True (default): every small piece is simplified as it is made — the readable forms of
+        the notebooks, a few seconds for the paper's arm, longer for six joints with general
+        twists. False: the plain products, not simplified — for the numeric code of larger arms
+        (:meth:`ClosedForm.numeric` eliminates common subexpressions anyway), derived much
+        faster; the values are the same.
 
     Returns
     -------
@@ -287,6 +298,7 @@ def closed_form(robot):
     (l4**2*m4/3, l4*m4*(l3*cos(q4)/2 + l4/3))
     """
     start = time.perf_counter()
+    tidy, short = (pythagoras, shortest) if simplify else (_as_is, _as_is)
     q, qd, qdd = _joint_symbols(robot)
     clash = {s.name for s in q + qd + qdd} & {s.name for s in _robot_symbols(robot)}
     if clash:
@@ -313,16 +325,16 @@ def closed_form(robot):
         for k in range(p + 1 if link.joint == "fixed" else p):
             if omega[k].is_zero_matrix and vel[k].is_zero_matrix:
                 continue
-            vel[k] = (Rt * (vel[k] + _cross(omega[k], t))).applyfunc(pythagoras)
-            omega[k] = (Rt * omega[k]).applyfunc(pythagoras)
+            vel[k] = (Rt * (vel[k] + _cross(omega[k], t))).applyfunc(tidy)
+            omega[k] = (Rt * omega[k]).applyfunc(tidy)
         z = _vec(0, 0, 1)
         if link.joint == "revolute":
-            omega[p] = (Rt * z).applyfunc(pythagoras)
-            vel[p] = (Rt * _cross(z, t)).applyfunc(pythagoras)
+            omega[p] = (Rt * z).applyfunc(tidy)
+            vel[p] = (Rt * _cross(z, t)).applyfunc(tidy)
         elif link.joint == "prismatic":
-            vel[p] = (Rt * z).applyfunc(pythagoras)
-        height = pythagoras(height + _dot(g_here, t))
-        g_here = (Rt * g_here).applyfunc(pythagoras)
+            vel[p] = (Rt * z).applyfunc(tidy)
+        height = tidy(height + _dot(g_here, t))
+        g_here = (Rt * g_here).applyfunc(tidy)
         # this link as a body: mass, centre of mass and inertia about it, in its frame
         mass = exact(link.mass)
         com = _vec(*(exact(x) for x in list(link.com)))
@@ -330,13 +342,13 @@ def closed_form(robot):
         if (mass == 0 and inertia.is_zero_matrix) or p < 0:
             continue  # no body, or a fixed link before the first joint (part of the base)
         owners.append(p)
-        V_parts.append(shortest(-mass * (height + _dot(g_here, com))))
-        vc = [(vel[k] + _cross(omega[k], com)).applyfunc(pythagoras) for k in range(p + 1)]
+        V_parts.append(short(-mass * (height + _dot(g_here, com))))
+        vc = [(vel[k] + _cross(omega[k], com)).applyfunc(tidy) for k in range(p + 1)]
         shares = {}
         for i in range(p + 1):
             for k in range(i, p + 1):
                 share = mass * _dot(vc[i], vc[k]) + (omega[i].T * inertia * omega[k])[0]
-                share = shortest(share)
+                share = short(share)
                 if share != 0:
                     shares[i, k] = share
         link_D.append(shares)
@@ -344,5 +356,5 @@ def closed_form(robot):
     for i in range(n):
         for k in range(i, n):
             D[i, k] = D[k, i] = sum((s.get((i, k), 0) for s in link_D), sp.Integer(0))
-    C = sp.Matrix([sum((shortest(sp.diff(v, q[i])) for v in V_parts), sp.Integer(0)) for i in range(n)])
-    return ClosedForm(robot, q, qd, qdd, D, link_D, C, V_parts, owners, time.perf_counter() - start)
+    C = sp.Matrix([sum((short(sp.diff(v, q[i])) for v in V_parts), sp.Integer(0)) for i in range(n)])
+    return ClosedForm(robot, q, qd, qdd, D, link_D, C, V_parts, owners, time.perf_counter() - start, short)

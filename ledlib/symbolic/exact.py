@@ -7,7 +7,13 @@ import sympy as sp
 
 
 def _exact_float(x, angle):
-    """A float as an exact sympy number: a simple multiple of π for angles, else a rational."""
+    """A float as an exact sympy number where it has a simple one, else as a sympy Float.
+
+    Angles: a simple multiple of π. Other values: a rational of denominator ≤ 10⁶. A value with
+    neither (a measured length, a random twist) stays a Float: an exact rational of it would
+    carry 17-digit integers through every product, and cos of a rational angle would stay
+    unevaluated, which makes the derivation of a general arm take minutes instead of seconds.
+    """
     x = float(x)
     if x == 0:
         return sp.Integer(0)
@@ -15,10 +21,11 @@ def _exact_float(x, angle):
         r = sp.Rational(x / math.pi).limit_denominator(720)
         if abs(float(r) * math.pi - x) <= 1e-12 * max(1.0, abs(x)):
             return r * sp.pi
+        return sp.Float(x)
     r = sp.Rational(x).limit_denominator(10**6)
     if abs(float(r) - x) <= 1e-15 * abs(x):
         return r
-    return sp.Rational(repr(x))
+    return sp.Float(x)
 
 
 def exact(value, angle=False):
