@@ -16,6 +16,7 @@ from .errors import LedlibError
 from .model.link import Link
 from .model.manipulator import Manipulator
 from .paper.arm import paper_arm, paper_arm_numeric, paper_arm_parameters
+from .validate import available_memory_bytes
 
 
 def best_time(function, repeat=3):
@@ -172,27 +173,6 @@ def benchmark_memory_bytes(samples):
     return FIXED_BYTES + BYTES_PER_SAMPLE * int(samples)
 
 
-def available_memory_bytes(meminfo="/proc/meminfo"):
-    """The memory available to a new allocation, bytes: ``MemAvailable`` of ``/proc/meminfo``.
-
-    Returns None where the file or the field does not exist (not Linux).
-
-    >>> available_memory_bytes("/no/such/meminfo") is None
-    True
-    >>> import sys
-    >>> sys.platform != "linux" or available_memory_bytes() > 0
-    True
-    """
-    try:
-        with open(meminfo, encoding="ascii", errors="replace") as handle:
-            for line in handle:
-                if line.startswith("MemAvailable:"):
-                    return int(line.split()[1]) * 1024  # kB
-    except (OSError, ValueError, IndexError):
-        pass
-    return None
-
-
 def check_benchmark_size(samples, repeat=3):
     """Refuse, before any work, counts that are not positive integers or arrays that would not fit.
 
@@ -226,19 +206,3 @@ def check_benchmark_size(samples, repeat=3):
     if need > limit:
         raise LedlibError(f"bench: {samples} samples need about {need / 1e9:.1f} GB of memory, more than the "
                           f"{limit / 1e9:.1f} GB {where}; use fewer --samples")
-
-
-def add_arguments(parser):
-    """Add the options of ``python -m ledlib bench`` (``--samples``, ``--repeat``) to ``parser``.
-
-    The same as :func:`ledlib.cli.add_bench_arguments`.
-
-    >>> import argparse
-    >>> parser = argparse.ArgumentParser()
-    >>> add_arguments(parser)
-    >>> parser.parse_args(["--samples", "10"]).samples
-    10
-    """
-    from .cli import add_bench_arguments
-
-    add_bench_arguments(parser)

@@ -268,3 +268,25 @@ def file_numbers(value, shape, key, where):
     if len(shape) == 1:
         return [real_number(x, f"field '{key}'", where) for x in value]
     return [[real_number(x, f"field '{key}'", where) for x in row] for row in value]
+
+
+def available_memory_bytes(meminfo="/proc/meminfo"):
+    """The memory available to a new allocation, bytes: ``MemAvailable`` of ``/proc/meminfo``.
+
+    The size checks (a benchmark's ``--samples``, a route's sample count) refuse what would not
+    fit before allocating it. Returns None where the file or the field does not exist (not Linux).
+
+    >>> available_memory_bytes("/no/such/meminfo") is None
+    True
+    >>> import sys
+    >>> sys.platform != "linux" or available_memory_bytes() > 0
+    True
+    """
+    try:
+        with open(meminfo, encoding="ascii", errors="replace") as handle:
+            for line in handle:
+                if line.startswith("MemAvailable:"):
+                    return int(line.split()[1]) * 1024  # kB
+    except (OSError, ValueError, IndexError):
+        pass
+    return None

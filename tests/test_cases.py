@@ -363,7 +363,8 @@ def test_minimum_clearance_tie_goes_to_the_first_sample(tables):
     k = where["index"]
     twin = int(np.argmin(np.linalg.norm(one.p - one.p[k] * [1, -1, 1], axis=1)))
     assert twin > k and abs(one.clearance[twin] - one.clearance[k]) < 1e-12
-    assert where["segment"] == "7->P" and where["t_s"] == pytest.approx(4.74)
+    # the refined minimum lies between samples: within half a period of the sampled one at 4.74 s
+    assert where["segment"] == "7->P" and one.t[k] == pytest.approx(4.74) and abs(where["t_s"] - 4.74) < 0.005
     # a later sample smaller by noise (1e-15 m) does not win; one smaller by 1e-9 m does
     for delta, expected in ((1e-15, 100), (1e-9, 200)):
         lc = one.link_clearance.copy()
@@ -379,7 +380,7 @@ def test_nearest_point_is_on_the_current_segment(tables):
     distances = {n: np.linalg.norm(one.p[k, :2] - p) for n, p in xy.items()}
     assert min(distances, key=distances.get) == "5"  # point 5 is nearer in XY, but on another segment
     assert nearest_point(one, k) == ("P", round(float(distances["P"]), 6))
-    assert "segment 7->P (tool 205 mm from point P)" in summary(one)
+    assert "segment 7->P (tool 203 mm from point P)" in summary(one)  # at the refined minimum, 3 ms after k
 
 
 def test_unknown_case_in_the_widget_is_a_ledlib_error():

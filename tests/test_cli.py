@@ -21,6 +21,7 @@ from ledlib import bench, cli
 from ledlib.cases import CSV_COLUMNS
 from ledlib.errors import LedlibError
 from ledlib.files import TEMP_PREFIX, TEMP_SUFFIX, check_output_path, resolve, write_text_safely
+from ledlib.validate import available_memory_bytes
 
 ROOT = Path(__file__).resolve().parent.parent
 PYTHON = sys.executable
@@ -298,9 +299,9 @@ def test_bench_without_meminfo_uses_a_fixed_cap(monkeypatch, capsys):
 def test_available_memory_is_read_from_meminfo(tmp_path):
     meminfo = tmp_path / "meminfo"
     meminfo.write_text("MemTotal:       16000000 kB\nMemFree:  100 kB\nMemAvailable:    8000000 kB\n")
-    assert bench.available_memory_bytes(meminfo) == 8_000_000 * 1024
+    assert available_memory_bytes(meminfo) == 8_000_000 * 1024
     meminfo.write_text("MemTotal:       16000000 kB\n")
-    assert bench.available_memory_bytes(meminfo) is None
+    assert available_memory_bytes(meminfo) is None
 
 
 def test_bench_memory_estimate_covers_what_it_uses():
@@ -365,14 +366,6 @@ def test_top_help_lists_every_command(capsys):
     text = help_text(capsys, [])
     assert not RST.search(text)
     assert all(name in text for name in cli.COMMANDS) and "exit status" in text
-
-
-def test_bench_add_arguments_adds_the_options():
-    import argparse
-
-    parser = argparse.ArgumentParser()
-    bench.add_arguments(parser)
-    assert parser.parse_args(["--samples", "7", "--repeat", "2"]).samples == 7
 
 
 # 5. Bad arguments and files --------------------------------------------------------------------

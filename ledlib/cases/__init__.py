@@ -13,16 +13,29 @@ working plane with the quintic time law (:mod:`ledlib.workcell.trajectory`):
 
 Each sample carries the full dynamics ``T = D(q) q̈ + h(q, q̇) + C(q)`` (paper eq 4; **C is
 gravity**, h Coriolis and centrifugal) and the clearance to the obstacle. The layer is cut by
-job: :mod:`~ledlib.cases.table` (the sampled case), :mod:`~ledlib.cases.build` (making it),
-:mod:`~ledlib.cases.metrics` (what its numbers mean), :mod:`~ledlib.cases.report` (text, CSV).
+job: :mod:`~ledlib.cases.table` (the sampled case), :mod:`~ledlib.cases.timing` (its
+durations, refused when too fast to sample), :mod:`~ledlib.cases.build` (making it),
+:mod:`~ledlib.cases.refine` (the minimum clearance between samples),
+:mod:`~ledlib.cases.metrics` (what its numbers mean, as typed results) and
+:mod:`~ledlib.cases.report` (text, CSV). What only the paper's arm can do, its closed-form IK,
+lives in :mod:`ledlib.paper.ik`; everything else takes the number of joints from the robot.
 The command line is ``python -m ledlib case`` (:mod:`ledlib.cli`).
 """
 
 from .build import build_case, paper_case, route_durations
-from .metrics import describe_nearest, min_clearance, nearest_point, tool_peaks, torque_stats
+from .metrics import (
+                      Clearance,
+                      ToolPeaks,
+                      TorqueStats,
+                      describe_nearest,
+                      min_clearance,
+                      nearest_point,
+                      tool_peaks,
+                      torque_stats,
+)
 from .report import csv_rows, summary, write_csv
-from .table import CASE_TITLES, CSV_COLUMNS, DEFAULT_ROBOT, DEFAULT_WORKCELL, CaseTable
+from .table import CASE_TITLES, CSV_COLUMNS, DEFAULT_ROBOT, DEFAULT_WORKCELL, CaseTable, csv_columns
 
-__all__ = ["CASE_TITLES", "CSV_COLUMNS", "DEFAULT_ROBOT", "DEFAULT_WORKCELL", "CaseTable", "build_case",
-           "csv_rows", "describe_nearest", "min_clearance", "nearest_point", "paper_case", "route_durations",
-           "summary", "tool_peaks", "torque_stats", "write_csv"]
+__all__ = ["CASE_TITLES", "CSV_COLUMNS", "DEFAULT_ROBOT", "DEFAULT_WORKCELL", "CaseTable", "Clearance", "ToolPeaks",
+           "TorqueStats", "build_case", "csv_columns", "csv_rows", "describe_nearest", "min_clearance", "nearest_point",
+           "paper_case", "route_durations", "summary", "tool_peaks", "torque_stats", "write_csv"]

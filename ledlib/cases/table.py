@@ -13,14 +13,44 @@ DEFAULT_ROBOT = "data/robots/paper_arm.toml"
 DEFAULT_WORKCELL = "data/workcell.toml"
 CASE_TITLES = {"1": "case I (non-redundant, 7-P-9)", "2": "case II (redundant, joint 2 locked 7->9)",
                "direct": "direct 7->9 with all joints (collides)"}
-CSV_COLUMNS = (["t_s"] + [f"{k}{i}" for k in ("q", "qd", "qdd", "T") for i in range(1, 5)]
-               + [f"D{i}{j}" for i in range(1, 5) for j in range(1, 5)]
-               + [f"{k}{i}" for k in ("h", "C") for i in range(1, 5)] + ["clearance_m", "joint2_locked"])
+
+
+def csv_columns(n):
+    """The CSV columns of a case of an n-joint arm, in order (units in the README).
+
+    ``t_s``; ``q1..qn``, ``qd1..``, ``qdd1..``, ``T1..``; ``D11..Dnn`` (row-major); ``h1..``,
+    ``C1..``; ``clearance_m``; ``joint2_locked``.
+
+    Parameters
+    ----------
+    n : int
+        Number of joints.
+
+    Returns
+    -------
+    list of str
+        ``6n + n² + 3`` names.
+
+    Examples
+    --------
+    >>> csv_columns(2)
+    ['t_s', 'q1', 'q2', 'qd1', 'qd2', 'qdd1', 'qdd2', 'T1', 'T2', 'D11', 'D12', 'D21', 'D22', 'h1', 'h2', \
+'C1', 'C2', 'clearance_m', 'joint2_locked']
+    """
+    joints = range(1, n + 1)
+    return (["t_s"] + [f"{k}{i}" for k in ("q", "qd", "qdd", "T") for i in joints]
+            + [f"D{i}{j}" for i in joints for j in joints]
+            + [f"{k}{i}" for k in ("h", "C") for i in joints] + ["clearance_m", "joint2_locked"])
+
+
+#: The CSV columns for the paper's four-joint arm (43).
+CSV_COLUMNS = csv_columns(4)
 
 
 @dataclass(frozen=True)
 class CaseTable:
-    """One case sampled along its route. Arrays have N rows (samples); joint j is column j−1.
+    """One case sampled along its route. Arrays have N rows (samples), n joints (4 for the paper
+    arm); joint j is column j−1.
 
     Attributes
     ----------
@@ -30,16 +60,17 @@ class CaseTable:
         s.
     p, pd, pdd : (N, 3)
         Tool point, m, its velocity, m/s, and acceleration, m/s² (base frame).
-    q, qd, qdd : (N, 4)
+    q, qd, qdd : (N, n)
         rad, rad/s, rad/s².
-    T : (N, 4)
+    T : (N, n)
         Joint torques, N·m: ``D q̈ + h + C``; T2 while locked is the lock's holding torque.
-    D : (N, 4, 4)
+    D : (N, n, n)
         Inertia matrix, kg·m² (paper eq 15).
-    h, C : (N, 4)
+    h, C : (N, n)
         Velocity (Coriolis + centrifugal) and gravity terms, N·m (paper eqs 3, 11–14).
-    link_clearance : (N, 4)
-        Clearance of links 1..4 to the obstacle, m.
+    link_clearance : (N, n)
+        Clearance of links 1..n to the obstacle, m (per sample: the CSV's ``clearance_m`` is
+        its row minimum; :func:`~ledlib.cases.min_clearance` refines between samples).
     locked : (N,) bool
         Joint 2 locked (case II from arrival at the lock point to the release point, inclusive).
     segment : (N,) int
@@ -54,6 +85,11 @@ class CaseTable:
         Start and end of the case-specific part (arrival at 7, arrival at 9), s.
     time_law : ledlib.workcell.cell.TimeLaw
         The workcell's tool limits (:func:`tool_peaks` checks the route against them).
+    s : (N,)
+        Path fraction of each sample within its segment, 0..1: ``p = a + s (b − a)``.
+    geometry : ledlib.cases.build.RouteGeometry
+        The arm's configuration and clearance as functions of (segment, s), for evaluating the
+        route between samples.
 
     Examples
     --------
@@ -83,6 +119,39 @@ class CaseTable:
     points: dict
     case_span: tuple
     time_law: TimeLaw
+    s: np.ndarray
+    geometry: object
+
+    @property
+    def n(self):
+        """Number of joints.
+
+        >>> from ledlib.cases import build_case
+        >>> build_case("1").n
+        4
+        """
+        return self.q.shape[1]
+
+    @property
+    def segment_lengths(self):
+        """Length of each segment of the route, (M,), m (straight lines between its points).
+
+        >>> from ledlib.cases import build_case
+        >>> round(float(build_case("direct").segment_lengths[-1]), 3)  # 7->9
+        0.91
+        """
+        xyz = np.array([self.points[name] for name in self.route], dtype=float)
+        return np.linalg.norm(np.diff(xyz, axis=0), axis=1)
+
+    @property
+    def segment_durations(self):
+        """Duration of each segment, (M,), s (whole sample periods).
+
+        >>> from ledlib.cases import build_case
+        >>> round(float(build_case("direct").segment_durations[-1]), 2)  # 7->9
+        3.42
+        """
+        return np.diff(self.starts)
 
     @property
     def clearance(self):
@@ -96,7 +165,7 @@ class CaseTable:
 
     @property
     def inertial(self):
-        """Inertial torque ``D q̈`` per joint, (N, 4), N·m.
+        """Inertial torque ``D q̈`` per joint, (N, n), N·m.
 
         >>> from ledlib.cases import build_case
         >>> table = build_case("1")

@@ -11,9 +11,13 @@ Three parts (STYLE.md point 7):
   defaults, so a headless run (nbval, the tests) exercises it.
 """
 
+from dataclasses import dataclass
+
+import numpy as np
 from matplotlib.figure import Figure
 
 from ..cases import CASE_TITLES, min_clearance, paper_case, tool_peaks, torque_stats
+from ..cases.metrics import Clearance, FieldsByKey, ToolPeaks, TorqueStats
 from ..errors import LedlibError
 from ..paper.arm import paper_arm, paper_arm_parameters
 from ..viz.series import plot_joint_series
@@ -26,6 +30,54 @@ def _check_case(case):
     if case not in CASES:
         raise LedlibError(f"case_widgets: unknown case {case!r}: choose from {', '.join(CASES)}")
     return case
+
+
+@dataclass(frozen=True, eq=False)
+class CaseResponse(FieldsByKey):
+    """What :func:`case_response` computes for the panel: the torques of a case, or why not.
+
+    ``response["T"]`` reads ``response.T`` (for code written against the dict results).
+
+    Attributes
+    ----------
+    error : str or None
+        None, or the message when the route cannot be built (e.g. a point out of reach after a
+        length change); then every field below but ``title`` is None.
+    title : str
+        The case's title.
+    t : numpy.ndarray, (N,)
+        s.
+    T, inertial, h, C : numpy.ndarray, (N, n)
+        Torque, inertial torque D q̈, velocity and gravity terms, N·m.
+    spans : list of tuple of (float, float)
+        Locked spans, s.
+    via : tuple of (numpy.ndarray, list of str)
+        Via-point times, s, and names.
+    stats : TorqueStats
+        Of the whole route (:func:`ledlib.cases.torque_stats`).
+    clearance : Clearance
+        :func:`ledlib.cases.min_clearance`.
+    tool : ToolPeaks
+        :func:`ledlib.cases.tool_peaks`.
+
+    Examples
+    --------
+    >>> CaseResponse(error="point 7 is out of reach", title="case I").T is None
+    True
+    """
+
+    error: object
+    title: str
+    t: np.ndarray = None
+    T: np.ndarray = None
+    inertial: np.ndarray = None
+    h: np.ndarray = None
+    C: np.ndarray = None
+    spans: list = None
+    via: tuple = None
+    stats: TorqueStats = None
+    clearance: Clearance = None
+    tool: ToolPeaks = None
 
 
 def case_response(case, m1, m2, m3, m4, l1, l2, l3, l4, payload_kg=0.0, move_time_s=None):
@@ -42,17 +94,13 @@ def case_response(case, m1, m2, m3, m4, l1, l2, l3, l4, payload_kg=0.0, move_tim
         Point mass at the tool, kg.
     move_time_s : float, optional
         Duration of the case-specific part (7 … 9), s; the workcell's time law if None. A
-        what-if: the tool limits it breaks are in ``"tool"["warnings"]`` and the text.
+        what-if: the tool limits it breaks are in ``tool.warnings`` and the text.
 
     Returns
     -------
-    dict
-        ``"error"``: None, or the message when the route cannot be built (e.g. a point out of
-        reach after a length change). Otherwise also ``"t"`` (N,) s, ``"T"``, ``"inertial"``,
-        ``"h"``, ``"C"`` (N, 4) N·m, ``"spans"`` (locked spans, s), ``"via"`` (times, names),
-        ``"stats"`` (:func:`ledlib.cases.torque_stats` of the whole route), ``"clearance"``
-        (:func:`ledlib.cases.min_clearance`), ``"tool"`` (:func:`ledlib.cases.tool_peaks`),
-        ``"title"``.
+    CaseResponse
+        ``error`` None and the arrays and results, or ``error`` the message when the route
+        cannot be built (e.g. a point out of reach after a length change).
 
     Raises
     ------
@@ -63,12 +111,12 @@ def case_response(case, m1, m2, m3, m4, l1, l2, l3, l4, payload_kg=0.0, move_tim
     Examples
     --------
     >>> r = case_response("2", 8, 5, 3, 1.5, 0.4, 0.4, 0.35, 0.15, payload_kg=1.0)
-    >>> r["error"] is None, r["T"].shape[1], len(r["spans"])
+    >>> r.error is None, r.T.shape[1], len(r.spans)
     (True, 4, 1)
-    >>> error = case_response("1", 8, 5, 3, 1.5, 0.4, 0.2, 0.2, 0.15)["error"]  # a shorter arm
+    >>> error = case_response("1", 8, 5, 3, 1.5, 0.4, 0.2, 0.2, 0.15).error  # a shorter arm
     >>> "point '1'" in error, "too far" in error
     (True, True)
-    >>> case_response("2", 8, 5, 3, 1.5, 0.4, 0.4, 0.35, 0.15, move_time_s=1.0)["tool"]["warnings"][0][:40]
+    >>> case_response("2", 8, 5, 3, 1.5, 0.4, 0.4, 0.35, 0.15, move_time_s=1.0).tool.warnings[0][:40]
     'peak tool speed 1.706 m/s at t = 4.21 s '
     >>> case_response("3", 8, 5, 3, 1.5, 0.4, 0.4, 0.35, 0.15)
     Traceback (most recent call last):
@@ -80,12 +128,11 @@ def case_response(case, m1, m2, m3, m4, l1, l2, l3, l4, payload_kg=0.0, move_tim
         table = paper_case(case, masses=(m1, m2, m3, m4), lengths=(l1, l2, l3, l4), payload=payload_kg,
                            move_time_s=move_time_s)
     except LedlibError as err:
-        return {"error": str(err), "title": CASE_TITLES[case]}
+        return CaseResponse(error=str(err), title=CASE_TITLES[case])
     spans = [(float(table.t[table.locked][0]), float(table.t[table.locked][-1]))] if table.locked.any() else []
-    return {"error": None, "title": CASE_TITLES[table.case], "t": table.t, "T": table.T,
-            "inertial": table.inertial, "h": table.h, "C": table.C, "spans": spans,
-            "via": (table.starts, table.route), "stats": torque_stats(table),
-            "clearance": min_clearance(table), "tool": tool_peaks(table)}
+    return CaseResponse(error=None, title=CASE_TITLES[table.case], t=table.t, T=table.T, inertial=table.inertial,
+                        h=table.h, C=table.C, spans=spans, via=(table.starts, table.route),
+                        stats=torque_stats(table), clearance=min_clearance(table), tool=tool_peaks(table))
 
 
 def render_response(response):
@@ -93,6 +140,10 @@ def render_response(response):
 
     The text gives the duration, peak torques, minimum clearance and the peak tool speed and
     acceleration, with a ``WARNING:`` for every workcell tool limit the move time breaks.
+
+    Parameters
+    ----------
+    response : CaseResponse
 
     Returns
     -------
@@ -102,24 +153,24 @@ def render_response(response):
 
     Examples
     --------
-    >>> text, figures = render_response({"error": "point 7 is out of reach", "title": "case I"})
+    >>> text, figures = render_response(CaseResponse(error="point 7 is out of reach", title="case I"))
     >>> text, figures
     ('case I: cannot build the route: point 7 is out of reach', [])
     """
-    if response["error"]:
-        return f"{response['title']}: cannot build the route: {response['error']}", []
-    stats, where, tool = response["stats"], response["clearance"], response["tool"]
-    text = (f"{response['title']}: duration {stats['duration_s']:.2f} s; peak |T| "
-            + ", ".join(f"T{j + 1} {p:.1f}" for j, p in enumerate(stats["peak_Nm"]))
-            + f" N·m; minimum clearance {where['clearance_m'] * 1000:.0f} mm (link {where['link']}); "
-            f"peak tool speed {tool['speed_m_s']:.2f} m/s, acceleration {tool['acceleration_m_s2']:.2f} m/s²"
-            + "".join(f"\nWARNING: {warning}" for warning in tool["warnings"]))
+    if response.error:
+        return f"{response.title}: cannot build the route: {response.error}", []
+    stats, where, tool = response.stats, response.clearance, response.tool
+    text = (f"{response.title}: duration {stats.duration_s:.2f} s; peak |T| "
+            + ", ".join(f"T{j + 1} {p:.1f}" for j, p in enumerate(stats.peak_Nm))
+            + f" N·m; minimum clearance {where.clearance_m * 1000:.0f} mm (link {where.link}); "
+            f"peak tool speed {tool.speed_m_s:.2f} m/s, acceleration {tool.acceleration_m_s2:.2f} m/s²"
+            + "".join(f"\nWARNING: {warning}" for warning in tool.warnings))
     fig = Figure(figsize=(13, 3.2), layout="constrained")
-    axes = fig.subplots(1, 4)
+    axes = fig.subplots(1, response.T.shape[1])
     plot_joint_series(
-        axes, response["t"], {"total T": response["T"], "inertial D q̈": response["inertial"],
-                              "velocity h": response["h"], "gravity C": response["C"]},
-        "torque (N·m)", spans=response["spans"], via=response["via"])
+        axes, response.t, {"total T": response.T, "inertial D q̈": response.inertial,
+                           "velocity h": response.h, "gravity C": response.C},
+        "torque (N·m)", spans=response.spans, via=response.via)
     return text, [fig]
 
 
@@ -141,10 +192,10 @@ def case_torque_panel(case, move_time_s=None):
     Examples
     --------
     >>> panel = case_torque_panel("1")
-    >>> panel.result["error"] is None, sorted(panel.controls)[:3]
+    >>> panel.result.error is None, sorted(panel.controls)[:3]
     (True, ['l1', 'l2', 'l3'])
     >>> panel.controls["payload_kg"].value = 2.0
-    >>> bool(panel.result["stats"]["peak_Nm"][1] > 38)
+    >>> bool(panel.result.stats.peak_Nm[1] > 38)
     True
     """
     case = _check_case(case)

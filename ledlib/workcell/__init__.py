@@ -1,6 +1,7 @@
 """The workcell: time laws and paths through via points (:mod:`~ledlib.workcell.trajectory`),
-the workcell file with its points, route and limits (:mod:`~ledlib.workcell.cell`), and capsule
-geometry for clearance (:mod:`~ledlib.workcell.geometry`).
+the workcell file with its points, route and limits (:mod:`~ledlib.workcell.cell`), capsule
+geometry for clearance (:mod:`~ledlib.workcell.geometry`), and the sample budget that refuses a
+sampled motion too large to count or to hold in memory (:mod:`~ledlib.workcell.sampling`).
 """
 
 from .cell import CASES, TimeLaw, Workcell, load_workcell, workcell_from_dict
