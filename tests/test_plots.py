@@ -137,3 +137,21 @@ def test_draw_box_section():
     assert "100 × 80 mm, wall 6 mm" in ax.get_title()
     with pytest.raises(LedlibError, match="wall"):
         arm.draw_box_section(axes(), 0.1, 0.1, 0.06)
+
+
+def test_pair_panels_are_titled_in_mathtext_and_a_constant_one_has_no_offset_clutter():
+    from matplotlib.figure import Figure
+
+    fig = Figure()
+    axes = fig.subplots(1, 2)
+    values = np.zeros((3, 4, 4))
+    values[:, 3, 3] = 0.01125 + np.array([0.0, 1e-17, -1e-17])  # D44: constant up to rounding
+    values[:, 1, 2] = [0.0, 1.0, 2.0]
+    series.plot_pairs(axes, [0.0, 1.0, 2.0], values, [(4, 4), (2, 3)], "kg·m²")
+    assert [ax.get_title() for ax in axes] == ["$D_{44}$", "$D_{23}$"]
+    fig.canvas.draw()
+    assert axes[0].yaxis.get_offset_text().get_text() == ""
+    low, high = axes[0].get_ylim()
+    assert low < 0.01125 < high and np.isclose(high - low, 0.1 * 0.01125)
+    series.plot_pairs(axes[1:], [0.0, 1.0, 2.0], values, [(2, 3)], "N·m", symbol=r"$D_{{{i}{j}}}\,\ddot q_{{{j}}}$")
+    assert axes[1].get_title() == r"$D_{23}\,\ddot q_{3}$"

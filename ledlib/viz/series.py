@@ -158,8 +158,18 @@ def plot_joint_series(axes, t, series, ylabel, spans=(), via=None, joints=None, 
     return lines
 
 
-def plot_pairs(axes, t, values, pairs, ylabel, spans=(), via=None, symbol="D"):
-    """One panel per (i, j) pair of an (N, n, n) array: D_ij, or D_ij q̈_j, over time.
+def _flat_axis(ax, values):
+    """No offset notation ("1e−14+1.125e−2") on the y axis, and a constant series drawn flat mid-axis."""
+    ax.ticklabel_format(axis="y", useOffset=False)
+    values = np.asarray(values, dtype=float)
+    if values.size and np.ptp(values) <= 1e-9 * max(float(np.abs(values).max()), 1e-300):
+        middle = float(values.mean())
+        half = 0.05 * abs(middle) or 1.0
+        ax.set_ylim(middle - half, middle + half)
+
+
+def plot_pairs(axes, t, values, pairs, ylabel, spans=(), via=None, symbol="$D_{{{i}{j}}}$"):
+    r"""One panel per (i, j) pair of an (N, n, n) array: D_ij, or D_ij q̈_j, over time.
 
     Parameters
     ----------
@@ -173,7 +183,9 @@ def plot_pairs(axes, t, values, pairs, ylabel, spans=(), via=None, symbol="D"):
         Row and column, numbered from 1.
     ylabel : str
     symbol : str
-        Title prefix, e.g. ``"D"`` or ``"D q̈"``.
+        Panel title as a mathtext template of ``i`` and ``j``, e.g. ``"$D_{{{i}{j}}}$"`` (the
+        default) or ``r"$D_{{{i}{j}}}\,\ddot q_{{{j}}}$"``; a plain name (``"M"``) is written
+        ``$M_{ij}$``.
 
     Returns
     -------
@@ -185,18 +197,24 @@ def plot_pairs(axes, t, values, pairs, ylabel, spans=(), via=None, symbol="D"):
     >>> axes = Figure().subplots(1, 2)
     >>> lines = plot_pairs(axes, [0, 1], np.ones((2, 4, 4)), [(1, 1), (2, 4)], "kg·m²")
     >>> axes[1].get_title()
-    'D24'
+    '$D_{24}$'
+    >>> _ = plot_pairs(axes, [0, 1], np.ones((2, 4, 4)), [(1, 1), (2, 3)], "N·m", symbol=r"$D_{{{i}{j}}}\,\ddot q_{{{j}}}$")
+    >>> print(axes[1].get_title())
+    $D_{23}\,\ddot q_{3}$
     """
+    template = symbol if "{" in symbol else f"${symbol}_{{{{{{i}}{{j}}}}}}$"
     values = np.asarray(values, dtype=float)
     if len(axes) != len(pairs):
         raise LedlibError(f"plot_pairs: {len(axes)} axes for {len(pairs)} pairs")
     lines = []
     for ax, (i, j) in zip(axes, pairs, strict=True):
         shade_spans(ax, spans)
-        lines += ax.plot(t, values[:, i - 1, j - 1], color="C4")
+        series = values[:, i - 1, j - 1]
+        lines += ax.plot(t, series, color="C4")
+        _flat_axis(ax, series)
         if via is not None:
             mark_points(ax, *via)
-        ax.set_title(f"{symbol}{i}{j}" if symbol == "D" else f"{symbol} ({i},{j})", fontsize=10, pad=12)
+        ax.set_title(template.format(i=i, j=j), fontsize=11, pad=12)
         ax.set_xlabel("t (s)")
         ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)

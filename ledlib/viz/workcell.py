@@ -37,6 +37,27 @@ def stadium(a, b, radius, n=24):
     return np.vstack([ring, ring[:1]])
 
 
+def _coincident(points, names, axes, tol=5e-3):
+    """Named points grouped where they fall within ``tol`` (m) of each other in a view.
+
+    So the side view labels the points of one height and x once ("7, 8, 9"), not on top of each
+    other. Returns ``[((u, v), [names]), ...]`` in the order of first appearance.
+
+    >>> _coincident({"a": (0, 0, 0), "b": (0, 1, 0), "c": (1, 0, 0)}, ["a", "b", "c"], (0, 2))
+    [((0.0, 0.0), ['a', 'b']), ((1.0, 0.0), ['c'])]
+    """
+    groups = []
+    for name in names:
+        u, v = (float(points[name][k]) for k in axes)
+        for (gu, gv), members in groups:
+            if abs(gu - u) <= tol and abs(gv - v) <= tol:
+                members.append(name)
+                break
+        else:
+            groups.append(((u, v), [name]))
+    return groups
+
+
 def draw_workcell(ax_top, ax_side, points, obstacle, paths=None, arms=None, point_names=None):
     """Top (x–y) and side (x–z) views of the workcell: points, obstacle, tool paths, arm poses.
 
@@ -93,10 +114,12 @@ def draw_workcell(ax_top, ax_side, points, obstacle, paths=None, arms=None, poin
                     outline = stadium(a[[i, j]], b[[i, j]], radius)
                     ax.fill(outline[:, 0], outline[:, 1], color=color, alpha=0.18, lw=0)
             ax.plot(origins[:, i], origins[:, j], "o-", color=color, lw=2.0, ms=4, alpha=0.9, label=label)
-        for name in names:
-            p = np.asarray(points[name], dtype=float)
-            ax.plot(p[i], p[j], "k.", ms=6)
-            ax.annotate(name, (p[i], p[j]), textcoords="offset points", xytext=(4, 4), fontsize=9)
+        groups = sorted(_coincident(points, names, (i, j)), key=lambda group: group[0])
+        for k, ((u, v), together) in enumerate(groups):
+            ax.plot(u, v, "k.", ms=6)
+            below = j == 2 and k % 2  # the side view's points share one height: labels above and below in turn
+            ax.annotate(", ".join(together), (u, v), textcoords="offset points", xytext=(4, -12 if below else 4),
+                        fontsize=9)
         ax.plot(0, 0, "k+", ms=10)
         ax.set_aspect("equal")
         ax.set_xlabel("x (m)")
