@@ -49,8 +49,6 @@ row (compare ratios between machines, not seconds). A --samples count whose arra
 fit in the available memory is refused before anything runs.
 """
 
-#: The --move-time a what-if may ask for, s: shorter is below one sample, longer only fills memory.
-MOVE_TIME_RANGE_S = (0.001, 3600.0)
 #: The largest robot or workcell file read, bytes (the project's are a few kB).
 MAX_INPUT_BYTES = 1_000_000
 
@@ -157,15 +155,15 @@ def add_case_arguments(parser):
     from .cases import DEFAULT_ROBOT, DEFAULT_WORKCELL
     from .workcell import CASES
 
-    low, high = MOVE_TIME_RANGE_S
     parser.add_argument("case", choices=CASES, help="1: 7-P-9 all joints; 2: joint 2 locked 7->9; "
                         "direct: all joints 7->9 (collides)")
     parser.add_argument("--robot", default=DEFAULT_ROBOT, metavar="FILE", help=f"robot TOML (default {DEFAULT_ROBOT})")
     parser.add_argument("--workcell", default=DEFAULT_WORKCELL, metavar="FILE",
                         help=f"workcell TOML (default {DEFAULT_WORKCELL})")
     parser.add_argument("--move-time", type=float, default=None, metavar="S",
-                        help=f"duration of the case-specific part 7..9, s, {low:g} to {high:g} (default: from "
-                        "the time law); a what-if: the summary flags any tool limit it breaks")
+                        help="duration of the case-specific part 7..9, s (default: from the time law); a "
+                        "what-if: the summary flags any tool limit it breaks, and a move too fast to sample at "
+                        "the workcell's rate is refused, naming the shortest one that can be")
     parser.add_argument("--csv", default=None, metavar="PATH",
                         help="write one row per sample to this CSV file ('-' for standard output)")
 
@@ -186,13 +184,10 @@ def run_case(args):
     minimum clearance -37.2 mm (COLLISION) at t = 5.42 s, link 2, segment 7->9 (tool over point 8)
     0
     """
-    from .cases import CSV_COLUMNS, build_case, summary, write_csv
+    from .cases import build_case, csv_columns, summary, write_csv
     from .model.robot_file import load_robot
     from .workcell import load_workcell
 
-    low, high = MOVE_TIME_RANGE_S
-    if args.move_time is not None and not low <= args.move_time <= high:  # nan fails too
-        raise LedlibError(f"--move-time {args.move_time}: the move time must be from {low:g} s to {high:g} s")
     if args.csv is not None:
         check_csv_target(args.csv, [("--robot", args.robot), ("--workcell", args.workcell)])
     robot = _load("--robot", load_robot, args.robot)
@@ -211,7 +206,7 @@ def run_case(args):
                 out = write_csv(table, args.csv)
             except OSError as err:
                 raise LedlibError(f"--csv {args.csv}: could not write it: {err.strerror or err}") from None
-        print(f"wrote {len(table.t)} rows x {len(CSV_COLUMNS)} columns to {out}", file=notes)
+        print(f"wrote {len(table.t)} rows x {len(csv_columns(table.n))} columns to {out}", file=notes)
     return 0
 
 

@@ -382,7 +382,7 @@ def _file(name, content):
     ("--move-time", lambda tmp: "nan", "move time"),
     ("--move-time", lambda tmp: "-1", "move time"),
     ("--move-time", lambda tmp: "inf", "move time"),
-    ("--move-time", lambda tmp: "1e12", "move time"),
+    ("--move-time", lambda tmp: "1e12", "move_time_s = 1e+12 s"),
     ("--move-time", lambda tmp: "1e-300", "move time"),
     ("--robot", lambda tmp: tmp / "missing.toml", "file not found"),
     ("--robot", lambda tmp: tmp, "is a directory"),
