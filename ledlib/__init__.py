@@ -16,6 +16,8 @@ The package is cut in layers; each imports only from the layers before it (a tes
 ``paper/``      the paper's arm, its closed-form IK, its printed equations and their verdicts
 ``workcell/``   time laws, paths, the workcell file, obstacles and clearance
 ``cases/``      the paper's two cases: building, metrics, report and CSV
+``control/``,   the arm under control (plant with drives, controllers, simulation); actuator
+``sizing/``     sizing (catalog, duty-cycle requirements, checks, selection, studies, report)
 ``viz/``        figures by kind (Axes in, artists out)
 ``ui/``         ipywidgets panels over plain functions
 ``bench``,      the benchmark and the command line (``python -m ledlib``)

@@ -15,6 +15,7 @@ import sys
 import threading
 
 from .errors import LedlibError
+from .sizing.command import HELP as SIZE_HELP
 
 #: The exit statuses, as every ``--help`` lists them.
 EXIT_HELP = """\
@@ -248,12 +249,38 @@ def run_bench(args):
           f"ratios to the first row")
     print(table.to_string(index=False, formatters={
         "us_per_sample": "{:.3f}".format, "ratio_to_reference": "{:.3f}".format, "max_rel_diff": "{:.1e}".format}))
+    from .sizing.bench import sizing_benchmark
+
+    print("\nactuator sizing: the whole selection on the defaults, and a 1000-variant design sweep")
+    print(sizing_benchmark().to_string(index=False, formatters={"seconds": "{:.3f}".format,
+                                                                "ms_per_variant": "{:.2f}".format}))
     return 0
+
+
+def add_size_arguments(parser):
+    """Options of ``python -m ledlib size`` (:func:`ledlib.sizing.command.add_arguments`)."""
+    from .sizing.command import add_arguments
+
+    add_arguments(parser)
+
+
+def run_size(args):
+    """``python -m ledlib size``; the report's figures come from :mod:`ledlib.ui` (drawing sits above sizing)."""
+    from .sizing.command import run
+
+    def figures(result):  # only drawn for --report
+        from .ui.sizing_panels import report_figures
+
+        return report_figures(result)
+
+    return run(args, figures=figures)
 
 
 COMMANDS = {
     "bench": ("time inverse dynamics beside pinocchio", BENCH_HELP, add_bench_arguments, run_bench),
     "case": ("the paper's obstacle cases: summary and CSV", CASE_HELP, add_case_arguments, run_case),
+    "size": ("actuator sizing: requirements, motor + gear per joint, margins, report", SIZE_HELP,
+             add_size_arguments, run_size),
 }
 
 

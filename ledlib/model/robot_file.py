@@ -17,6 +17,8 @@ A robot file holds a list of ``[[links]]``, each with its DH row and its mass mo
 
 ``box_section`` takes ``length_m, width_m, height_m, wall_m, density_kg_m3, axis``;
 ``explicit`` takes ``mass_kg, com_m`` (3) and ``inertia_kg_m2`` (3x3, about the centre of mass).
+An optional ``[sizing]`` table (sections, material, drives as bodies of their own) is read by
+:mod:`ledlib.sizing.structure`, not here: it does not change the model this module loads.
 ``physical_check = false`` in a link is the explicit opt-out for published data that breaks
 physical consistency. Every error names the file, the link and the field.
 """
@@ -112,7 +114,9 @@ def robot_from_dict(doc, source="robot"):
     ...
     ledlib.errors.LedlibError: empty.toml: no [[links]] given
     """
-    unknown = sorted(set(doc) - {"name", "description", "gravity_m_s2", "links", "notes"})
+    # [sizing] describes structure and drives apart (ledlib.sizing.structure reads and checks it);
+    # the dynamics model here is the [[links]] alone
+    unknown = sorted(set(doc) - {"name", "description", "gravity_m_s2", "links", "notes", "sizing"})
     if unknown:
         raise LedlibError(f"{source}: unknown top-level field{'s' if len(unknown) > 1 else ''} "
                           f"{', '.join(map(repr, unknown))}")

@@ -1,0 +1,311 @@
+"""Sizing an arm: requirements, selection and the mass feedback loop, for one design or many.
+
+:func:`size_arm` sizes one design and keeps everything a report needs; :func:`size_variants`
+runs the same loop for V variants at once (link material density, payload), vectorised.
+"""
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..cases import build_case
+from ..errors import LedlibError
+from .checks import Rules, pair_table
+from .duty import FIGURES, envelope
+from .model import load_columns
+from .selection import JointSelection, describe, joint_load, requirements_of, select_pairs, why_infeasible
+from .trajectory import trajectory_from_case
+
+MAX_ROUNDS = 10
+
+
+def case_trajectories(robot, workcell=None, move_time_s=None):
+    """The paper's two cases (``"1"``, ``"2"``) on ``robot``'s geometry, as duty cycles.
+
+    >>> from ledlib import paper_arm
+    >>> [c.name for c in case_trajectories(paper_arm())]
+    ['case 1', 'case 2']
+    """
+    return [trajectory_from_case(build_case(case, robot, workcell, move_time_s)) for case in ("1", "2")]
+
+
+@dataclass(frozen=True)
+class VariantsResult:
+    """What :func:`size_variants` found for V variants (arrays with V rows, joint j at j − 1).
+
+    Attributes
+    ----------
+    choice : numpy.ndarray of int (V, n)
+        Index into the pairs (−1: no feasible pair).
+    tightest_margin : numpy.ndarray (V, n)
+    drive_kg : numpy.ndarray (V, n)
+        The drives the arm carries at the end, kg.
+    figures : dict of str to numpy.ndarray (V, n)
+        The joint requirements (:data:`ledlib.sizing.duty.FIGURES`) of the last round, worst
+        over the cycles: with the selected drives where the loop converged.
+    rounds : numpy.ndarray of int (V,)
+    converged : numpy.ndarray of bool (V,)
+    history : numpy.ndarray of int (rounds, V, n)
+        The choice of every round (a finished variant repeats its last).
+    drive_history : numpy.ndarray (rounds + 1, V, n)
+        The drive masses each round carried, kg (row 0: the assumed drives).
+    last : dict
+        ``torques``, ``inertias`` (per cycle, (V_last, N, n)), ``loads`` (per joint) and ``rows``
+        (the variants they belong to) of the last round.
+    """
+
+    choice: np.ndarray
+    tightest_margin: np.ndarray
+    drive_kg: np.ndarray
+    figures: dict
+    rounds: np.ndarray
+    converged: np.ndarray
+    history: np.ndarray
+    drive_history: np.ndarray
+    last: dict
+
+    @property
+    def peak_torque_Nm(self):
+        """max |T| per variant and joint, N·m (V, n)."""
+        return self.figures["peak_torque_Nm"]
+
+    @property
+    def rms_torque_Nm(self):
+        """RMS torque per variant and joint, N·m (V, n)."""
+        return self.figures["rms_torque_Nm"]
+
+
+def size_variants(structure, trajectories, pairs, rules, density_kg_m3=None, payload_kg=None, columns=None,
+                  robot=None, max_rounds=MAX_ROUNDS):
+    """Size V variants of one structure at once; each iterates until its selection repeats.
+
+    Parameters
+    ----------
+    structure : Structure or None
+        None sizes ``robot`` as it is (one round: no drive masses to feed back).
+    trajectories : list of Trajectory
+    pairs : ledlib.sizing.checks.Pairs
+    rules : ledlib.sizing.checks.Rules
+    density_kg_m3, payload_kg : array_like (V,), optional
+        Link material density and payload of each variant (the structure's by default).
+    columns : list of LoadColumns, optional
+        Precomputed :func:`~ledlib.sizing.model.load_columns` per trajectory.
+    robot : Manipulator, optional
+        Only with ``structure=None``.
+    max_rounds : int
+
+    Returns
+    -------
+    VariantsResult
+
+    Examples
+    --------
+    >>> from ledlib.sizing.catalog import load_catalog
+    >>> from ledlib.sizing import load_structure
+    >>> s = load_structure()
+    >>> r = size_variants(s, case_trajectories(s.robot), pair_table(load_catalog()), Rules(),
+    ...                   density_kg_m3=[2700.0, 7850.0])
+    >>> bool(r.converged.all()), bool(r.peak_torque_Nm[1, 1] > r.peak_torque_Nm[0, 1])
+    (True, True)
+    """
+    columns = columns or [load_columns(structure, c, robot) for c in trajectories]
+    sizes = [len(np.atleast_1d(x)) for x in (density_kg_m3, payload_kg) if x is not None]
+    V, n = max(sizes, default=1), trajectories[0].n
+    feedback = structure is not None
+    if feedback:
+        density = None if density_kg_m3 is None else np.broadcast_to(np.asarray(density_kg_m3, float), (V,))
+        payload = None if payload_kg is None else np.broadcast_to(np.asarray(payload_kg, float), (V,))
+        drive = np.tile(structure.assumed_drive_kg(), (V, 1))
+        housing = np.array([d.housing_kg for d in structure.drives])
+        eta = structure.efficiencies()
+    else:
+        drive, housing, eta = np.zeros((V, n)), np.zeros(n), np.ones(n)
+    choice, tight = np.full((V, n), -1), np.full((V, n), np.nan)
+    figures = {name: np.full((V, n), np.nan) for name in FIGURES}
+    history, drives = [], [drive.copy()]
+    done, converged = np.zeros(V, dtype=bool), np.zeros(V, dtype=bool)
+    rounds = np.zeros(V, dtype=int)
+    last = {}
+    for _ in range(max_rounds if feedback else 1):
+        rows = np.flatnonzero(~done)
+        if feedback:
+            theta = structure.theta_batch(drive[rows], None if density is None else density[rows],
+                                          None if payload is None else payload[rows])
+        else:
+            theta = np.ones((len(rows), 1))
+        torques = [c.torques(theta) for c in columns]
+        inertias = [c.inertias(theta) for c in columns]
+        loads = [joint_load(j, trajectories, torques, inertias, eta[j]) for j in range(n)]
+        picked = np.array([select_pairs(load, pairs, rules) for load in loads])  # (n, 2, V_rows)
+        new_choice = picked[:, 0].T.astype(int)
+        worst = envelope(requirements_of(trajectories, torques, inertias))
+        for name in FIGURES:
+            figures[name][rows] = getattr(worst, name)
+        rounds[rows] += 1
+        if history:
+            same = np.all(new_choice == choice[rows], axis=1)
+            earlier = np.zeros(len(rows), dtype=bool)
+            for old in history[:-1]:
+                earlier |= np.all(new_choice == old[rows], axis=1)
+            converged[rows] = same
+            done[rows] = same | earlier  # back to an earlier choice: it alternates
+        choice[rows], tight[rows] = new_choice, picked[:, 1].T
+        history.append(choice.copy())
+        last = {"torques": torques, "inertias": inertias, "loads": loads, "rows": rows}
+        carried = np.where(choice >= 0, pairs.mass_kg[np.maximum(choice, 0)] + housing, drive)
+        drive = np.where(done[:, None], drive, carried)
+        drives.append(drive.copy())
+        if not feedback or done.all():
+            break
+    if not feedback:
+        converged[:] = True
+    return VariantsResult(choice=choice, tightest_margin=tight, drive_kg=drive, figures=figures, rounds=rounds,
+                          converged=converged, history=np.array(history), drive_history=np.array(drives), last=last)
+
+
+@dataclass(frozen=True)
+class SizingResult:
+    """The sizing of one design: requirements, selected drives with every check, the loop's course.
+
+    Attributes
+    ----------
+    requirements : JointRequirements
+        Worst over the cycles, of the arm carrying the selected drives (when converged).
+    cycle_requirements : tuple of JointRequirements
+        Per cycle.
+    selections : tuple of JointSelection
+        One per joint.
+    rounds : int
+    converged : bool
+    status : str
+        One line: converged in k rounds, or why not.
+    history : tuple of dict
+        Per round: ``drive_kg`` the arm carried, ``gears`` and ``motors`` chosen.
+    link_masses_kg : numpy.ndarray (n,)
+        With the final drives.
+    series : tuple
+        Per joint, per cycle: ``t_s``, ``gear_torque_Nm``, ``motor_torque_Nm``, ``motor_speed_rpm``.
+    rules : Rules
+    notes : tuple of str
+        The assumptions, in words.
+    """
+
+    requirements: object
+    cycle_requirements: tuple
+    selections: tuple
+    rounds: int
+    converged: bool
+    status: str
+    history: tuple
+    link_masses_kg: np.ndarray
+    series: tuple
+    rules: Rules
+    notes: tuple
+    source: str = ""
+
+    @property
+    def feasible(self):
+        """Every joint has a feasible pair."""
+        return all(s.feasible for s in self.selections)
+
+
+def _series(load, pairs, p, rules, trajectories):
+    """Gear torque, motor torque and speed along each cycle for pair ``p`` (single variant)."""
+    out = []
+    N, eta, J = pairs.ratio[p], pairs.efficiency[p], pairs.inertia_kgm2[p]
+    for cycle, (Tg, qd, qdd, _, hold) in zip(trajectories, load.cycles, strict=True):
+        gain = np.where(Tg[0] * qd >= 0, 1.0 / (N * eta), eta / N)
+        Tm = np.where(hold, 0.0, Tg[0] * gain + J * N * qdd + rules.motor_friction_Nm * np.sign(qd))
+        out.append({"cycle": cycle.name, "t_s": cycle.t_s, "gear_torque_Nm": Tg[0], "motor_torque_Nm": Tm,
+                    "motor_speed_rpm": N * qd * 60 / (2 * np.pi)})
+    return tuple(out)
+
+
+def size_arm(structure, trajectories, catalog, rules=None, robot=None, max_rounds=MAX_ROUNDS):
+    """Size one design: the lightest feasible drive per joint, iterated with the drives' masses.
+
+    Parameters
+    ----------
+    structure : Structure or None
+        From :func:`ledlib.sizing.structure.load_structure`; None sizes ``robot`` as loaded.
+    trajectories : list of Trajectory
+        The duty cycles (e.g. :func:`case_trajectories`).
+    catalog : ledlib.sizing.catalog.Catalog
+    rules : Rules, optional
+    robot : Manipulator, optional
+        Only with ``structure=None``.
+    max_rounds : int
+
+    Returns
+    -------
+    SizingResult
+
+    Examples
+    --------
+    >>> from ledlib.sizing.catalog import load_catalog
+    >>> from ledlib.sizing import load_structure
+    >>> s = load_structure()
+    >>> result = size_arm(s, case_trajectories(s.robot), load_catalog())
+    >>> result.converged, [sel.gear for sel in result.selections]
+    (True, ['CSG-17-120-2UH', 'CSG-20-160-2UH', 'CSG-14-80-2UH', 'CSG-14-50-2UH'])
+    """
+    if not trajectories:
+        raise LedlibError("size_arm: no trajectories to size against")
+    rules = rules or Rules()
+    pairs = pair_table(catalog, rules)
+    found = size_variants(structure, trajectories, pairs, rules, robot=robot, max_rounds=max_rounds)
+    housing = [0.0] * trajectories[0].n if structure is None else [d.housing_kg for d in structure.drives]
+    selections, series = [], []
+    for j, load in enumerate(found.last["loads"]):
+        p = int(found.choice[0, j])
+        if p < 0:
+            reason = why_infeasible(load, pairs, rules, j + 1)
+            selections.append(JointSelection(j + 1, False, "", "", np.nan, np.nan, float(found.drive_kg[0, j]),
+                                             np.nan, np.nan, np.nan, np.nan, np.nan, "", (), reason))
+            series.append(())
+            continue
+        selections.append(describe(load, pairs, p, rules, j + 1, housing[j]))
+        series.append(_series(load, pairs, p, rules, trajectories))
+    rounds, converged = int(found.rounds[0]), bool(found.converged[0])
+    if structure is None:
+        status = "one round: the robot file has no [sizing] table, so the drives' masses are not fed back"
+    elif converged:
+        status = (f"converged in {rounds} rounds: round {rounds} chose the drives the arm carried in it "
+                  f"(those chosen in round {rounds - 1})")
+    elif rounds >= max_rounds:
+        status = (f"did not converge in {max_rounds} round{'s' if max_rounds > 1 else ''}: the figures are those of "
+                  f"the last round, whose arm carried the drives chosen before it")
+    else:
+        status = f"does not converge: round {rounds} went back to an earlier choice (it alternates)"
+    history = tuple({"round": k + 1, "drive_kg": found.drive_history[k, 0],
+                     "gears": tuple(str(pairs.gear[p]) if p >= 0 else "" for p in found.history[k, 0]),
+                     "motors": tuple(str(pairs.motor[p]) if p >= 0 else "" for p in found.history[k, 0])}
+                    for k in range(rounds))
+    masses = structure.link_masses_kg(found.drive_history[rounds - 1, 0]) if structure is not None else \
+        np.array([link.mass for link in robot.links])
+    cycles = requirements_of(trajectories, [T[0] for T in found.last["torques"]],
+                             [D[0] for D in found.last["inertias"]])
+    notes = _notes(structure, rules)
+    return SizingResult(requirements=envelope(cycles), cycle_requirements=tuple(cycles),
+                        selections=tuple(selections), rounds=rounds, converged=converged, status=status,
+                        history=history, link_masses_kg=masses, series=tuple(series), rules=rules, notes=notes,
+                        source=getattr(structure, "source", ""))
+
+
+def _notes(structure, rules):
+    notes = [f"torque safety factor {rules.torque_safety:g} on every torque requirement, speed safety factor "
+             f"{rules.speed_safety:g} on every speed",
+             f"emergency-stop torque T_k = {rules.emergency_factor:g} x the cycle's peak |T| (an assumption)",
+             f"strain-wave gear efficiency {rules.strain_wave_efficiency:g} assumed (Harmonic Drive gives curves "
+             f"only); planetary: the catalogue figure", f"required gear life L10 {rules.required_life_h:g} h",
+             "unknown catalog figures: " + ("accepted and flagged" if rules.accept_unknown else
+                                            "a pair with an unknown check is not selected")]
+    if structure is not None:
+        notes.append("drive mass = gear + motor + housing allowance ("
+                     + ", ".join(f"joint {d.joint}: {d.housing_kg:g} kg" for d in structure.drives) + ")")
+        relocated = [d for d in structure.drives if d.transmission_efficiency < 1]
+        if relocated:
+            notes.append("relocated drives: " + ", ".join(
+                f"joint {d.joint} on link {d.on_link} through a transmission of efficiency "
+                f"{d.transmission_efficiency:g}" for d in relocated))
+    return tuple(notes)

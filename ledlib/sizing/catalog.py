@@ -1,0 +1,321 @@
+"""The actuator catalog and the materials table: CSV files under ``data/``, loaded and validated.
+
+``data/actuators/`` holds one CSV per family, copied row by row from the project's reference
+data (each row names its ``source``; nothing is invented): strain-wave gear units, planetary
+gearheads and servo motors. A file is a gear table if it has a ``gear_type`` column, a motor
+table if it has a ``motor_type`` column. Units are in the column names (``_Nm``, ``_rpm``,
+``_kgcm2`` = kg·cm², ``_kg``, ``_pct``); an **empty cell means the figure is unknown**, and a
+check that needs it says so instead of passing (:mod:`ledlib.sizing.checks`).
+
+Loading rejects, naming the file, the row (1-based, with its line and id) and the column: a
+missing or unknown column, a column in an unknown unit (``mass_lb``), a number that is not a
+number, negative, zero or not finite, an unknown ``gear_type``, a missing id or source, and an
+id used twice.
+"""
+
+import csv
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import pandas as pd
+
+from ..errors import LedlibError
+from ..files import resolve
+from ..validate import real_number
+
+DEFAULT_CATALOG = "data/actuators"
+DEFAULT_MATERIALS = "data/materials.csv"
+
+_GEAR_TEXT = ("id", "manufacturer", "series", "model", "gear_type", "size", "rated_torque_definition",
+              "repeated_peak_definition", "momentary_peak_definition", "input_speed_definition",
+              "input_inertia_range_kgcm2", "input_inertia_note", "efficiency_range_pct", "source", "source_kind",
+              "confidence", "notes")
+_GEAR_NUMBERS = ("ratio", "stages", "rated_torque_Nm", "repeated_peak_torque_Nm", "average_torque_limit_Nm",
+                 "momentary_peak_torque_Nm", "max_torque_T2a_Nm", "max_input_speed_rpm",
+                 "average_input_speed_limit_rpm", "mass_kg", "mass_lightweight_version_kg", "input_inertia_kgcm2",
+                 "efficiency_pct", "backlash_arcmin", "torsional_stiffness_Nm_per_arcmin",
+                 "torsional_stiffness_K3_1e4_Nm_per_rad", "ratcheting_torque_Nm", "buckling_torque_Nm")
+_MOTOR_TEXT = ("id", "manufacturer", "series", "model", "order_number", "motor_type", "continuous_torque_definition",
+               "peak_torque_definition", "source", "source_kind", "confidence", "notes")
+_MOTOR_NUMBERS = ("nominal_voltage_V", "nominal_continuous_torque_Nm", "continuous_torque_derived_kt_x_Inom_Nm",
+                  "peak_torque_Nm", "stall_torque_Nm", "nominal_speed_rpm", "no_load_speed_rpm", "max_speed_rpm",
+                  "rotor_inertia_kgcm2", "mass_kg", "torque_constant_Nm_per_A", "nominal_current_A", "peak_current_A",
+                  "no_load_current_A", "terminal_resistance_ohm", "terminal_inductance_mH", "nominal_power_W",
+                  "thermal_resistance_winding_housing_K_per_W", "thermal_resistance_housing_ambient_K_per_W",
+                  "max_efficiency_pct")
+_MATERIAL_TEXT = ("name", "description", "kind", "source")
+#: Per table kind: text columns, numeric columns, columns that must not be empty.
+SCHEMAS = {
+    "gear": (_GEAR_TEXT, _GEAR_NUMBERS, ("id", "gear_type", "ratio", "source")),
+    "motor": (_MOTOR_TEXT, _MOTOR_NUMBERS, ("id", "source")),
+}
+GEAR_TYPES = ("strain_wave", "planetary")
+#: Unit suffixes the column names use (longest first, so ``_Nm_per_A`` is not read as ``_A``).
+UNITS = ("_1e4_Nm_per_rad", "_Nm_per_arcmin", "_Nm_per_A", "_K_per_W", "_kgcm2", "_kg_m3", "_arcmin", "_ohm",
+         "_rpm", "_pct", "_GPa", "_Nm", "_kg", "_mH", "_Pa", "_V", "_A", "_W")
+
+
+def _stem(column):
+    """``mass_kg`` -> ``mass``; a column without a known unit suffix is its own stem."""
+    for unit in UNITS:
+        if column.endswith(unit):
+            return column[: -len(unit)]
+    return column
+
+
+def _column_problems(header, text, numbers, where):
+    """Missing, unknown and unknown-unit columns, as one message, or None."""
+    known = set(text) | set(numbers)
+    missing = [c for c in (*text, *numbers) if c not in header]
+    problems = []
+    for column in header:
+        if column in known:
+            continue
+        stems = sorted((c for c in numbers if column.startswith(_stem(c) + "_") and _stem(c) != c),
+                       key=lambda c: -len(_stem(c)))  # the longest stem: mass_lightweight_version before mass
+        if stems:
+            unit = column[len(_stem(stems[0])) + 1:]
+            problems.append(f"column {column!r}: unknown unit {unit!r} (the catalog takes {stems[0]!r})")
+        else:
+            problems.append(f"unknown column {column!r}")
+    if len(set(header)) != len(header):
+        twice = sorted({c for c in header if header.count(c) > 1})
+        problems.append(f"column{'s' if len(twice) > 1 else ''} {', '.join(map(repr, twice))} given twice")
+    if missing:
+        problems.append(f"missing column{'s' if len(missing) > 1 else ''} {', '.join(map(repr, missing))}")
+    return f"{where}: {'; '.join(problems)}" if problems else None
+
+
+def _number(cell, column, where):
+    """A positive finite float from a CSV cell, NaN for an empty one."""
+    cell = cell.strip()
+    if not cell:
+        return math.nan
+    try:
+        value = float(cell)
+    except ValueError:
+        raise LedlibError(f"{where}, column {column!r}: {cell!r} is not a number") from None
+    value = real_number(value, f"column {column!r}", where)  # inf and nan are refused there
+    if value <= 0:
+        raise LedlibError(f"{where}, column {column!r}: {cell} is {'negative' if value < 0 else 'zero'}; "
+                          f"a catalog figure is positive (leave the cell empty when it is unknown)")
+    return value
+
+
+def _read_rows(path):
+    """The header and the rows (with their line numbers) of a UTF-8 CSV file."""
+    try:
+        text = path.read_bytes().decode("utf-8")
+    except FileNotFoundError:
+        raise LedlibError(f"{path}: file not found") from None
+    except IsADirectoryError:
+        raise LedlibError(f"{path}: is a directory, not a CSV file") from None
+    except OSError as err:
+        raise LedlibError(f"{path}: cannot be read: {err.strerror or err}") from None
+    except UnicodeDecodeError as err:
+        raise LedlibError(f"{path}: not UTF-8 text (position {err.start})") from None
+    reader = csv.reader(text.splitlines(keepends=True))
+    try:
+        header = next(reader, None)
+        rows = [(reader.line_num, row) for row in reader if any(cell.strip() for cell in row)]
+    except csv.Error as err:
+        raise LedlibError(f"{path}: not a readable CSV file: {err}") from None
+    if not header:
+        raise LedlibError(f"{path}: empty file: expected a header row and catalog rows")
+    return [c.strip() for c in header], rows
+
+
+def read_table(path, text, numbers, required, kind="catalog"):
+    """Read and validate one CSV table; every error names the file, the row and the column.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+    text, numbers : sequence of str
+        The text and numeric columns; all must be present, no other column may be.
+    required : sequence of str
+        Columns that may not be empty.
+    kind : str
+        What a row is, for messages.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per entry; numeric columns as float (NaN = unknown), text as str.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> bad = pathlib.Path(tempfile.mkdtemp()) / "gears.csv"
+    >>> _ = bad.write_text("id,ratio,source\\nG1,-50,datasheet\\n")
+    >>> read_table(bad, ("id", "source"), ("ratio",), ("id",))  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ledlib.errors.LedlibError: .../gears.csv: row 1 (line 2, id G1), column 'ratio': -50 is negative; ...
+    """
+    path = resolve(path)
+    header, rows = _read_rows(path)
+    if problem := _column_problems(header, text, numbers, str(path)):
+        raise LedlibError(problem)
+    if not rows:
+        raise LedlibError(f"{path}: no {kind} rows below the header")
+    records = []
+    for k, (line, row) in enumerate(rows, start=1):
+        ident = row[header.index("id")].strip() if "id" in header and len(row) > header.index("id") else ""
+        where = f"{path}: row {k} (line {line}{', id ' + ident if ident else ''})"
+        if len(row) != len(header):
+            raise LedlibError(f"{where}: {len(row)} cells for {len(header)} columns")
+        cells = dict(zip(header, row, strict=True))
+        for column in required:
+            if not cells[column].strip():
+                raise LedlibError(f"{where}, column {column!r}: empty; every {kind} row needs it")
+        record = {c: cells[c].strip() for c in text}
+        record |= {c: _number(cells[c], c, where) for c in numbers}
+        record["file"], record["row"] = str(path), k
+        records.append(record)
+    return pd.DataFrame(records)
+
+
+@dataclass(frozen=True)
+class Catalog:
+    """Gears and motors as tables (numbers in SI-named columns; NaN = unknown).
+
+    Attributes
+    ----------
+    gears : pandas.DataFrame
+        One row per gear unit: the columns of the reference table (``ratio``,
+        ``repeated_peak_torque_Nm``, ``momentary_peak_torque_Nm``, ``average_torque_limit_Nm``,
+        ``max_input_speed_rpm``, ``mass_kg``, ``input_inertia_kgcm2``, ``efficiency_pct``, ...,
+        ``source``) plus ``file`` and ``row``.
+    motors : pandas.DataFrame
+        One row per motor (``nominal_continuous_torque_Nm``, ``peak_torque_Nm``,
+        ``max_speed_rpm``, ``rotor_inertia_kgcm2``, ``mass_kg``, ..., ``source``).
+    files : tuple of str
+        The files read.
+    """
+
+    gears: pd.DataFrame
+    motors: pd.DataFrame
+    files: tuple
+
+
+def load_catalog(folder=DEFAULT_CATALOG):
+    """Load every ``*.csv`` of a catalog folder (gear tables and motor tables).
+
+    Parameters
+    ----------
+    folder : str or pathlib.Path
+        ``data/actuators`` by default (found from any working directory).
+
+    Returns
+    -------
+    Catalog
+
+    Raises
+    ------
+    LedlibError
+        The folder is missing or holds no gear or no motor table, or a file is malformed
+        (see :func:`read_table`), or an id appears twice.
+
+    Examples
+    --------
+    >>> catalog = load_catalog()
+    >>> len(catalog.gears), len(catalog.motors)
+    (114, 13)
+    >>> catalog.gears.set_index("id").loc["CSG-17-100-2UH", ["ratio", "repeated_peak_torque_Nm"]].tolist()
+    [100.0, 70.0]
+    """
+    path = resolve(folder)
+    if not path.is_dir():
+        raise LedlibError(f"{path}: catalog folder not found (expected CSV files of gears and motors)")
+    tables = {"gear": [], "motor": []}
+    files = sorted(path.glob("*.csv"))
+    for file in files:
+        header, _ = _read_rows(file)
+        kinds = [kind for kind, column in (("gear", "gear_type"), ("motor", "motor_type")) if column in header]
+        if len(kinds) != 1:
+            raise LedlibError(f"{file}: neither a gear table (a 'gear_type' column) nor a motor table "
+                              f"(a 'motor_type' column)" if not kinds else f"{file}: has both 'gear_type' and "
+                              f"'motor_type' columns: one table per family")
+        text, numbers, required = SCHEMAS[kinds[0]]
+        table = read_table(file, text, numbers, required, kind=kinds[0])
+        if kinds[0] == "gear":
+            bad = table[~table["gear_type"].isin(GEAR_TYPES)]
+            if len(bad):
+                first = bad.iloc[0]
+                raise LedlibError(f"{file}: row {first['row']} (id {first['id']}), column 'gear_type': "
+                                  f"{first['gear_type']!r} is not one of {', '.join(GEAR_TYPES)}")
+        tables[kinds[0]].append(table)
+    for kind, found in tables.items():
+        if not found:
+            raise LedlibError(f"{path}: no {kind} table among {len(files)} CSV file(s)")
+    gears, motors = (pd.concat(tables[k], ignore_index=True) for k in ("gear", "motor"))
+    everything = pd.concat([gears[["id", "file", "row"]], motors[["id", "file", "row"]]], ignore_index=True)
+    twice = everything[everything["id"].duplicated(keep=False)]
+    if len(twice):
+        ident = twice.iloc[0]["id"]
+        places = "; ".join(f"{r.file} row {r.row}" for r in twice[twice["id"] == ident].itertuples())
+        raise LedlibError(f"catalog {path}: id {ident!r} is used twice ({places})")
+    return Catalog(gears=gears, motors=motors, files=tuple(str(f) for f in files))
+
+
+@dataclass(frozen=True)
+class Material:
+    """A link material: ``density_kg_m3``, ``elastic_modulus_Pa``, where the figures come from."""
+
+    name: str
+    description: str
+    density_kg_m3: float
+    elastic_modulus_Pa: float  # noqa: N815 (the unit's symbol)
+    kind: str
+    source: str
+
+
+def load_materials(path=DEFAULT_MATERIALS):
+    """The materials table: name -> :class:`Material`.
+
+    The modulus column is ``elastic_modulus_GPa`` or ``elastic_modulus_Pa`` (the unit in the
+    name); any other unit is refused, naming the column.
+
+    Examples
+    --------
+    >>> materials = load_materials()
+    >>> sorted(materials)
+    ['aluminium_6061', 'cfrp_quasi_isotropic', 'steel']
+    >>> materials["aluminium_6061"].density_kg_m3, materials["aluminium_6061"].elastic_modulus_Pa
+    (2700.0, 68900000000.0)
+    """
+    path = resolve(path)
+    header, _ = _read_rows(path)
+    modulus = next((c for c in ("elastic_modulus_GPa", "elastic_modulus_Pa") if c in header), "elastic_modulus_GPa")
+    table = read_table(path, _MATERIAL_TEXT, ("density_kg_m3", modulus), ("name", "source"), kind="material")
+    scale = 1e9 if modulus.endswith("_GPa") else 1.0
+    named = table.set_index("name")
+    if not named.index.is_unique:
+        raise LedlibError(f"{path}: material {named.index[named.index.duplicated()][0]!r} is listed twice")
+    return {row.Index: Material(row.Index, row.description, row.density_kg_m3, getattr(row, modulus) * scale,
+                                row.kind, row.source) for row in named.itertuples()}
+
+
+def material(name, path=DEFAULT_MATERIALS):
+    """One material by name, or a :class:`LedlibError` listing the names there are.
+
+    >>> material("steel").density_kg_m3
+    7850.0
+    >>> material("wood")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ledlib.errors.LedlibError: material 'wood' is not in .../materials.csv: choose from aluminium_6061, ...
+    """
+    table = load_materials(path)
+    if name not in table:
+        raise LedlibError(f"material {name!r} is not in {resolve(path)}: choose from {', '.join(sorted(table))}")
+    return table[name]
+
+
+def catalog_folder(path):
+    """The catalog folder as a resolved :class:`pathlib.Path` (for messages and the report).
+
+    >>> catalog_folder("data/actuators").name
+    'actuators'
+    """
+    return Path(resolve(path))

@@ -1,0 +1,221 @@
+"""``python -m ledlib size``: size the drives of an arm from the command line.
+
+:func:`add_arguments` adds the options to an argparse parser and :func:`run` does the work;
+:mod:`ledlib.cli` registers both. Every argument and file is checked before the slow work; a
+bad one is a :class:`~ledlib.errors.LedlibError` (one line; the command line's exit status 2).
+This module imports nothing heavy until :func:`run`, so building the parser stays quick.
+"""
+
+import math
+import os
+import stat
+import sys
+
+from ..errors import LedlibError
+
+DEFAULT_ROBOT = "data/robots/paper_arm.toml"
+DEFAULT_WORKCELL = "data/workcell.toml"
+DEFAULT_CATALOG = "data/actuators"
+#: The largest input read, bytes: a robot or workcell TOML, or a trajectory CSV.
+MAX_INPUT_BYTES = {"toml": 1_000_000, "csv": 200_000_000}
+
+HELP = """\
+Size the drives of an arm: per joint, the duty-cycle requirements (peak, RMS and cube-mean
+torque, peak and average speed, peak power, regenerated energy), then the lightest motor +
+gear pair of the catalog that passes every check (gear repeated and momentary peak torque,
+average torque, input speeds and L10 life; motor RMS and peak torque and speed; inertia
+ratio), with the margin of every check (0.2 = 20 % spare). The selected drives' masses
+replace the assumed ones and the arm is sized again until the choice repeats.
+
+By default both of the paper's cases (1: 7-P-9, 2: joint 2 locked 7->9) on the robot file's
+arm are the duty cycles; --trajectory CSV (repeatable) sizes against your own cycles instead:
+columns t_s, q1..qn (rad), optionally qd1..qn and qdd1..qn (else q is differentiated by
+central differences) and jointK_locked (0/1, where a brake holds joint K).
+
+The robot file's [sizing] table gives the link sections, material and where each drive sits;
+without it the file's masses are sized as they are (no mass feedback). A catalog figure left
+empty makes its check unknown, and such a pair is not selected unless --accept-unknown.
+
+--csv writes one row per joint: joint, peak_torque_Nm, rms_torque_Nm, average_torque_Nm,
+peak_speed_rad_s, average_speed_rad_s, peak_power_W, regenerated_energy_J, gear, gear_ratio,
+motor, motor_peak_torque_Nm, motor_rms_torque_Nm, motor_peak_speed_rpm, drive_mass_kg,
+reflected_inertia_kgm2, tightest_margin, tightest_check, feasible and margin_<check> for
+every check ('-' for standard output). --report writes one self-contained HTML file (tables
+and figures embedded) for a design review. Files are replaced atomically.
+"""
+
+
+def add_arguments(parser):
+    """The options of ``python -m ledlib size``.
+
+    >>> import argparse
+    >>> parser = argparse.ArgumentParser()
+    >>> add_arguments(parser)
+    >>> args = parser.parse_args(["--payload", "1.5", "--trajectory", "a.csv", "--trajectory", "b.csv"])
+    >>> args.payload, args.trajectory, args.safety, args.catalog
+    (1.5, ['a.csv', 'b.csv'], 1.5, 'data/actuators')
+    """
+    parser.add_argument("--robot", default=DEFAULT_ROBOT, metavar="FILE", help=f"robot TOML (default {DEFAULT_ROBOT})")
+    parser.add_argument("--workcell", default=DEFAULT_WORKCELL, metavar="FILE",
+                        help=f"workcell TOML for the paper's cases (default {DEFAULT_WORKCELL})")
+    parser.add_argument("--trajectory", action="append", default=None, metavar="CSV",
+                        help="a duty cycle t_s, q1..qn (repeat for several); default: the paper's cases 1 and 2")
+    parser.add_argument("--move-time", type=float, default=None, metavar="S",
+                        help="duration of the cases' part 7..9, s (default: the workcell's time law); a move too "
+                        "fast to sample at the workcell's rate is refused, naming the shortest one that can be")
+    parser.add_argument("--catalog", default=DEFAULT_CATALOG, metavar="DIR",
+                        help=f"folder of catalog CSV files (default {DEFAULT_CATALOG})")
+    parser.add_argument("--material", default=None, metavar="NAME",
+                        help="link material, a name in data/materials.csv (default: the robot file's)")
+    parser.add_argument("--payload", type=float, default=0.0, metavar="KG", help="payload at the tool point, kg")
+    parser.add_argument("--safety", type=float, default=1.5, metavar="F",
+                        help="torque safety factor on every torque requirement, >= 1 (default 1.5)")
+    parser.add_argument("--accept-unknown", action="store_true",
+                        help="also select pairs whose checks need a figure the catalog leaves empty (flagged)")
+    parser.add_argument("--csv", default=None, metavar="PATH", help="write one row per joint ('-': standard output)")
+    parser.add_argument("--report", default=None, metavar="PATH.html", help="write a self-contained HTML report")
+
+
+def _check_input(option, value, kind):
+    """An input must be a regular file of sane size (a device like /dev/zero would be read forever)."""
+    from ..files import resolve
+
+    try:
+        info = os.stat(resolve(value))
+    except FileNotFoundError:
+        raise LedlibError(f"{option} {value}: file not found") from None
+    except OSError as err:
+        raise LedlibError(f"{option} {value}: {err.strerror}") from None
+    if kind == "dir":
+        if not stat.S_ISDIR(info.st_mode):
+            raise LedlibError(f"{option} {value}: is not a folder of catalog CSV files")
+        return
+    if stat.S_ISDIR(info.st_mode):
+        raise LedlibError(f"{option} {value}: is a directory, not a {kind.upper()} file")
+    if not stat.S_ISREG(info.st_mode):
+        raise LedlibError(f"{option} {value}: is not a regular file (a device, FIFO or socket)")
+    if info.st_size > MAX_INPUT_BYTES[kind]:
+        raise LedlibError(f"{option} {value}: is {info.st_size} bytes, more than the {MAX_INPUT_BYTES[kind]} "
+                          f"a {kind.upper()} input may have")
+
+
+def _check_output(option, value, inputs):
+    """Every check of an output path before the work; returns the file to write (None: stdout)."""
+    from ..files import DATA_DIR, check_output_path, resolve
+
+    if value == "-" and option == "--csv":
+        return None
+    if not value:
+        raise LedlibError(f"{option}: the path is empty; give a file name")
+    try:
+        target = check_output_path(value)
+    except LedlibError as err:
+        raise LedlibError(f"{option} {err}") from None
+    for other, path in inputs:
+        try:
+            if target.exists() and os.path.samefile(target, resolve(path)):
+                raise LedlibError(f"{option} {value}: is the {other} file; refusing to overwrite an input")
+        except OSError:
+            pass
+    if target.exists() and DATA_DIR.resolve() in target.parents:
+        raise LedlibError(f"{option} {value}: is the project's data file {target.relative_to(DATA_DIR.resolve())}; "
+                          f"refusing to overwrite it")
+    return target
+
+
+def _number(option, value, low, high=math.inf):
+    if value is None:
+        return None
+    if not (isinstance(value, float | int) and math.isfinite(value) and low <= value <= high):
+        raise LedlibError(f"{option} {value}: must be a number from {low:g} to {high:g}")
+    return float(value)
+
+
+def run(args, figures=None):
+    """Size the drives, print the tables, write the CSV and the report if asked; returns 0.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        From a parser :func:`add_arguments` filled.
+    figures : callable, optional
+        ``figures(result) -> [(caption, Figure)]`` for the HTML report
+        (:func:`ledlib.viz.sizing.report_figures`; ``python -m ledlib size`` passes it). Without
+        it the report has the tables only.
+
+    Raises
+    ------
+    LedlibError
+        A bad argument or file, named; nothing is written.
+
+    Examples
+    --------
+    >>> import argparse
+    >>> parser = argparse.ArgumentParser()
+    >>> add_arguments(parser)
+    >>> run(parser.parse_args(["--payload", "-1"]))
+    Traceback (most recent call last):
+    ledlib.errors.LedlibError: --payload -1.0: must be a number from 0 to 1000
+    """
+    payload = _number("--payload", args.payload, 0.0, 1000.0)
+    safety = _number("--safety", args.safety, 1.0, 100.0)
+    move_time = args.move_time  # the cases check it and name the real limit (too fast to sample, memory)
+    _check_input("--robot", args.robot, "toml")
+    _check_input("--catalog", args.catalog, "dir")
+    trajectories = args.trajectory or []
+    for path in trajectories:
+        _check_input("--trajectory", path, "csv")
+    if not trajectories:
+        _check_input("--workcell", args.workcell, "toml")
+    inputs = [("--robot", args.robot), ("--workcell", args.workcell)] + [("--trajectory", t) for t in trajectories]
+    csv_target = _check_output("--csv", args.csv, inputs) if args.csv is not None else None
+    if args.report is not None:
+        _check_output("--report", args.report, inputs)
+    from ..files import read_toml
+    from ..model.robot_file import robot_from_dict
+    from ..workcell import load_workcell
+    from . import report
+    from .arm import case_trajectories, size_arm
+    from .catalog import load_catalog
+    from .checks import Rules
+    from .structure_file import structure_from_dict
+    from .trajectory import read_trajectory_csv
+
+    doc, robot_path = read_toml(args.robot)
+    robot = robot_from_dict(doc, str(robot_path))
+    structure = structure_from_dict(doc, str(robot_path))
+    if structure is None and args.material:
+        raise LedlibError(f"--material {args.material}: {robot_path} has no [sizing] table (link sections) to "
+                          f"make of another material")
+    if structure is not None:
+        structure = structure.with_payload(payload)
+        if args.material:
+            structure = structure.with_material(args.material)
+    elif payload:
+        robot = robot.with_payload(payload)
+    catalog = load_catalog(args.catalog)
+    if trajectories:
+        cycles = [read_trajectory_csv(path, robot.n) for path in trajectories]
+    else:
+        cycles = case_trajectories(robot, load_workcell(args.workcell), move_time)
+    rules = Rules(torque_safety=safety, accept_unknown=args.accept_unknown)
+    result = size_arm(structure, cycles, catalog, rules, robot=robot)
+    notes = sys.stderr if args.csv == "-" else sys.stdout
+    print(report.summary(result), file=notes)
+    if args.csv == "-":
+        report.write_csv(result, sys.stdout)
+        sys.stdout.flush()
+    elif csv_target is not None:
+        report.write_csv(result, args.csv)
+        print(f"wrote {len(result.selections)} rows to {args.csv}", file=notes)
+    if args.report is not None:
+        shown = {"robot": report.shown_path(robot_path), "duty cycles": ", ".join(c.name for c in cycles),
+                 "workcell": report.shown_path(args.workcell) if not trajectories else "-",
+                 "catalog": f"{report.shown_path(args.catalog)} ({len(catalog.gears)} gears, "
+                            f"{len(catalog.motors)} motors)",
+                 "material": structure.material.name if structure is not None else "as in the robot file",
+                 "payload": f"{payload:g} kg", "torque safety factor": f"{safety:g}"}
+        drawn = figures(result) if figures is not None else []
+        report.write_report(result, args.report, drawn, shown)
+        print(f"wrote the report to {args.report}", file=notes)
+    return 0

@@ -1,0 +1,127 @@
+"""Reading a robot file's ``[sizing]`` table into a :class:`~ledlib.sizing.structure.Structure`.
+
+The table's layout is in :mod:`ledlib.sizing.structure`. Every error names the file, the entry
+(``[sizing] drives 3``) and the field, through :func:`ledlib.validate.file_number`.
+"""
+
+from ..errors import LedlibError
+from ..files import read_toml
+from ..model.robot_file import robot_from_dict
+from ..validate import file_number
+from .catalog import DEFAULT_MATERIALS, material
+from .structure import SECTIONS, DriveSeat, FixedBody, Section, Structure
+
+
+def _section(entry, where):
+    if not isinstance(entry, dict):
+        raise LedlibError(f"{where}: expected a table of section fields, got {entry!r}")
+    kind = entry.get("section")
+    if kind not in SECTIONS:
+        raise LedlibError(f"{where}: field 'section': {kind!r} is not one of {', '.join(SECTIONS)}")
+    unknown = sorted(set(entry) - {"section", "note", *SECTIONS[kind]})
+    if unknown:
+        raise LedlibError(f"{where}: unknown field(s) {', '.join(map(repr, unknown))} for section {kind!r} "
+                          f"(allowed: {', '.join(SECTIONS[kind])})")
+    dims = {key: file_number(entry, key, where, positive=True) for key in SECTIONS[kind]}
+    if "wall_m" in dims:
+        outer = min(v for k, v in dims.items() if k != "wall_m")
+        if 2 * dims["wall_m"] > outer:
+            raise LedlibError(f"{where}: field 'wall_m': {dims['wall_m']:g} m is more than half of {outer:g} m")
+    return Section(kind, dims)
+
+
+def _drive(entry, where, n):
+    if not isinstance(entry, dict):
+        raise LedlibError(f"{where}: expected a table of drive fields, got {entry!r}")
+    allowed = {"joint", "on_link", "assumed_kg", "housing_kg", "transmission_efficiency", "note"}
+    if unknown := sorted(set(entry) - allowed):
+        raise LedlibError(f"{where}: unknown field(s) {', '.join(map(repr, unknown))} (allowed: "
+                          f"{', '.join(sorted(allowed))})")
+    joint, on_link = (int(file_number(entry, key, where, minimum=0)) for key in ("joint", "on_link"))
+    if on_link > n or entry["on_link"] != on_link:
+        raise LedlibError(f"{where}: field 'on_link': {entry['on_link']!r} is not 0 (the base) or a link 1..{n}")
+    eta = file_number(entry, "transmission_efficiency", where, positive=True) if "transmission_efficiency" in entry \
+        else 1.0
+    if eta > 1:
+        raise LedlibError(f"{where}: field 'transmission_efficiency': {eta:g} is above 1")
+    return DriveSeat(joint, on_link, file_number(entry, "assumed_kg", where, minimum=0.0),
+                     file_number(entry, "housing_kg", where, minimum=0.0), eta)
+
+
+def _fixed_body(entry, where, lengths):
+    if not isinstance(entry, dict):
+        raise LedlibError(f"{where}: expected a table of body fields, got {entry!r}")
+    if unknown := sorted(set(entry) - {"name", "link", "mass_kg", "along_m", "note"}):
+        raise LedlibError(f"{where}: unknown field(s) {', '.join(map(repr, unknown))}")
+    link = file_number(entry, "link", where, minimum=1)
+    if link != int(link) or link > len(lengths):
+        raise LedlibError(f"{where}: field 'link': {entry['link']!r} is not a link 1..{len(lengths)}")
+    along = file_number(entry, "along_m", where, minimum=0.0)
+    if along > lengths[int(link) - 1] + 1e-12:
+        raise LedlibError(f"{where}: field 'along_m': {along:g} m is beyond the link's length "
+                          f"{lengths[int(link) - 1]:g} m")
+    return FixedBody(str(entry.get("name", where)), int(link), file_number(entry, "mass_kg", where, minimum=0.0),
+                     along)
+
+
+def structure_from_dict(doc, source="robot", materials=DEFAULT_MATERIALS):
+    """The :class:`Structure` of a parsed robot document, or None if it has no ``[sizing]`` table.
+
+    Every error names the source, the entry and the field.
+
+    >>> import tomllib
+    >>> from ledlib.files import resolve
+    >>> doc = tomllib.loads(resolve("data/robots/paper_arm.toml").read_text())
+    >>> structure_from_dict(doc, "arm.toml").drives[2]
+    DriveSeat(joint=3, on_link=2, assumed_kg=2.6, housing_kg=0.5, transmission_efficiency=1.0)
+    >>> doc["sizing"]["links"][0]["wall_m"] = -0.006
+    >>> structure_from_dict(doc, "arm.toml")
+    Traceback (most recent call last):
+    ledlib.errors.LedlibError: arm.toml: [sizing] links 1: field 'wall_m': -0.006 must be > 0
+    """
+    if "sizing" not in doc:
+        return None
+    robot = robot_from_dict(doc, source)
+    table = doc["sizing"]
+    where = f"{source}: [sizing]"
+    if not isinstance(table, dict):
+        raise LedlibError(f"{where}: expected a table")
+    if unknown := sorted(set(table) - {"material", "links", "drives", "bodies", "note"}):
+        raise LedlibError(f"{where}: unknown field(s) {', '.join(map(repr, unknown))}")
+    links = doc["links"]
+    if robot.n != len(links):
+        raise LedlibError(f"{where}: sizing needs every link to move (this robot has fixed links)")
+    for key in ("links", "drives"):
+        if not isinstance(table.get(key), list) or len(table[key]) != len(links):
+            raise LedlibError(f"{where}: needs one [[sizing.{key}]] entry per link ({len(links)}), got "
+                              f"{len(table.get(key) or [])}")
+    lengths, axes = [], []
+    for i, entry in enumerate(links, start=1):
+        if "length_m" not in entry or "axis" not in entry:
+            raise LedlibError(f"{source}: link {i}: sizing needs its 'length_m' and 'axis' (a rod or box_section)")
+        lengths.append(file_number(entry, "length_m", f"{source}: link {i}", positive=True))
+        axes.append(entry["axis"])
+    sections = tuple(_section(e, f"{where} links {i}") for i, e in enumerate(table["links"], start=1))
+    drives = tuple(_drive(e, f"{where} drives {i}", len(links)) for i, e in enumerate(table["drives"], start=1))
+    if [d.joint for d in drives] != list(range(1, len(links) + 1)):
+        raise LedlibError(f"{where}: [[sizing.drives]] must list joints 1..{len(links)} in order, got "
+                          f"{[d.joint for d in drives]}")
+    bodies = tuple(_fixed_body(e, f"{where} bodies {i}", lengths) for i, e in enumerate(table.get("bodies", []), 1))
+    name = table.get("material")
+    if not isinstance(name, str):
+        raise LedlibError(f"{where}: field 'material': {name!r} is not a material name")
+    return Structure(robot=robot, source=source, sections=sections, lengths_m=tuple(lengths), axes=tuple(axes),
+                     material=material(name, materials), drives=drives, bodies=bodies)
+
+
+def load_structure(path="data/robots/paper_arm.toml", materials=DEFAULT_MATERIALS):
+    """The sizing :class:`Structure` of a robot file (None if the file has no ``[sizing]`` table).
+
+    Examples
+    --------
+    >>> s = load_structure()
+    >>> s.material.name, [sec.describe() for sec in s.sections][:2]
+    ('aluminium_6061', ['box 120 x 120 x 6 mm', 'box 100 x 100 x 6 mm'])
+    """
+    doc, path = read_toml(path)
+    return structure_from_dict(doc, str(path), materials)

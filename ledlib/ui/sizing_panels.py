@@ -1,0 +1,161 @@
+"""Notebook 08's panel (material, link lengths, payload, move time, safety factor → the drives
+selected, their operating points and gear loads), and the figures of the sizing report.
+
+Three parts (STYLE.md point 7): **compute** :func:`sizing_response` (pure: sizes the paper arm
+with the given values, or returns the error text when the arm cannot reach the route),
+**plot** :func:`render_sizing` (text and figures through :mod:`ledlib.viz.sizing`), **panel**
+:func:`sizing_panel` (explicit controls, ``continuous_update=False``, through
+:class:`ledlib.ui.panel.Panel`, which runs the callback once with the defaults).
+"""
+
+import functools
+
+import ipywidgets
+from matplotlib.figure import Figure
+
+from ..cases import build_case
+from ..errors import LedlibError
+from ..sizing.arm import size_arm
+from ..sizing.catalog import load_catalog, load_materials
+from ..sizing.checks import Rules
+from ..sizing.report import selection_table
+from ..sizing.structure_file import load_structure
+from ..sizing.trajectory import trajectory_from_case
+from ..viz.sizing import plot_gear_load, plot_margins, plot_mass_history, plot_operating_points
+from .panel import Panel, slider
+
+
+@functools.cache
+def _inputs():
+    """The paper arm's sizing structure, the catalog and each case's own 7..9 time, read once."""
+    structure = load_structure()
+    tables = {case: build_case(case, structure.robot) for case in ("1", "2")}
+    return structure, load_catalog(), {case: t.case_span[1] - t.case_span[0] for case, t in tables.items()}
+
+
+def sizing_response(material, l2, l3, payload_kg=0.0, move_time_factor=1.0, safety=1.5):
+    """Size the paper arm's drives with the given material, lengths, payload, move time, safety.
+
+    Parameters
+    ----------
+    material : str
+        A name of ``data/materials.csv``.
+    l2, l3 : float
+        Upper-arm and forearm lengths, m (the sections stay; the cases are rebuilt).
+    payload_kg : float
+        At the tool point, kg.
+    move_time_factor : float
+        Each case's part 7..9 lasts this times its duration by the workcell's time law (1: as the
+        time law says; below 1 the tool is faster than the workcell allows — a what-if).
+    safety : float
+        Torque safety factor, >= 1.
+
+    Returns
+    -------
+    dict
+        ``"error"``: None, or the message when the route cannot be built; else also
+        ``"result"`` (:class:`~ledlib.sizing.arm.SizingResult`) and ``"table"`` (the selection
+        table, pandas).
+
+    Examples
+    --------
+    >>> r = sizing_response("aluminium_6061", 0.40, 0.35)
+    >>> r["error"] is None, r["table"]["gear"].tolist()[1]
+    (True, 'CSG-20-160-2UH')
+    >>> "too far" in sizing_response("steel", 0.20, 0.20)["error"]
+    True
+    """
+    structure, catalog, spans = _inputs()
+    lengths = list(structure.lengths_m)
+    lengths[1:3] = [l2, l3]
+    try:
+        arm = structure.with_material(material).with_payload(payload_kg).with_lengths(lengths)
+        cycles = [trajectory_from_case(build_case(case, arm.robot, move_time_s=None if move_time_factor == 1 else
+                                                  move_time_factor * span)) for case, span in spans.items()]
+        result = size_arm(arm, cycles, catalog, Rules(torque_safety=safety))
+    except LedlibError as err:
+        return {"error": str(err)}
+    return {"error": None, "result": result, "table": selection_table(result)}
+
+
+def report_figures(result):
+    """The figures of a sizing report: operating points, gear loads, margins, the mass loop.
+
+    Returns
+    -------
+    list of (str, matplotlib.figure.Figure)
+
+    Examples
+    --------
+    >>> r = sizing_response("aluminium_6061", 0.40, 0.35)["result"]
+    >>> [caption.split(":")[0] for caption, _ in report_figures(r)]
+    ['Operating points', 'Gear load', 'Margins', 'Mass loop']
+    """
+    n = len(result.selections)
+    points = Figure(figsize=(3.4 * n, 3.4), layout="constrained")
+    for ax, series, sel in zip(points.subplots(1, n), result.series, result.selections, strict=True):
+        plot_operating_points(ax, series, sel)
+    loads = Figure(figsize=(3.4 * n, 3.2), layout="constrained")
+    for ax, series, sel in zip(loads.subplots(1, n), result.series, result.selections, strict=True):
+        plot_gear_load(ax, series, sel)
+    margins = Figure(figsize=(9, 2.8), layout="constrained")
+    if any(sel.checks for sel in result.selections):
+        plot_margins(margins.subplots(), result.selections)
+    loop = Figure(figsize=(5, 3), layout="constrained")
+    plot_mass_history(loop.subplots(), result.history)
+    return [("Operating points: motor torque against speed along each cycle, in the motor's catalog envelope",
+             points),
+            ("Gear load: torque at each gear's output along each cycle, against its limits", loads),
+            ("Margins: limit / required − 1 of every check (safety factors included)", margins),
+            ("Mass loop: the drive masses the arm carried, round by round", loop)]
+
+
+def render_sizing(response):
+    """Text (selection table and the loop's status) and two figures of a :func:`sizing_response`.
+
+    Examples
+    --------
+    >>> render_sizing({"error": "point 7 is out of reach"})
+    ('cannot size: point 7 is out of reach', [])
+    """
+    if response["error"]:
+        return f"cannot size: {response['error']}", []
+    result = response["result"]
+    table = response["table"][["joint", "peak_torque_Nm", "rms_torque_Nm", "gear", "motor", "drive_mass_kg",
+                               "tightest_margin", "tightest_check"]]
+    text = result.status + "\n" + table.to_string(index=False, float_format=lambda x: f"{x:.3g}")
+    text += "".join(f"\njoint {s.joint}: {s.reason}" for s in result.selections if not s.feasible)
+    figures = [fig for _, fig in report_figures(result)[:2]]
+    return text, figures
+
+
+def sizing_panel(material="aluminium_6061", safety=1.5):
+    """Controls for material, l2, l3, payload, move time and safety factor; the sizing follows.
+
+    Returns
+    -------
+    ledlib.ui.panel.Panel
+        ``.result`` is the last :func:`sizing_response`.
+
+    Examples
+    --------
+    >>> panel = sizing_panel()
+    >>> panel.result["error"] is None, sorted(panel.controls)
+    (True, ['l2', 'l3', 'material', 'move_time_factor', 'payload_kg', 'safety'])
+    >>> panel.controls["material"].value = "steel"
+    >>> panel.result["table"]["gear"].tolist()[1]
+    'CSG-25-160-2UH'
+    """
+    structure = _inputs()[0]
+    names = sorted(load_materials())
+    if material not in names:
+        raise LedlibError(f"sizing_panel: material {material!r} is not one of {', '.join(names)}")
+    controls = {"material": ipywidgets.Dropdown(options=names, value=material, description="link material",
+                                                style={"description_width": "initial"}),
+                "l2": slider("l2", structure.lengths_m[1], 0.30, 0.60, 0.01, "m"),
+                "l3": slider("l3", structure.lengths_m[2], 0.25, 0.55, 0.01, "m"),
+                "payload_kg": slider("payload", 0.0, 0.0, 5.0, 0.1, "kg"),
+                "move_time_factor": slider("move time 7..9 (x time law)", 1.0, 0.5, 3.0, 0.05),
+                "safety": slider("torque safety factor", safety, 1.0, 3.0, 0.05)}
+    return Panel(controls, compute=sizing_response, render=render_sizing, columns=3,
+                 title="size the paper arm's drives: change the design and watch the selection")
