@@ -35,6 +35,47 @@ def resolve(path):
     return path
 
 
+def read_text(path, kind):
+    """The UTF-8 text of a data file, and the path it was read from; a one-line error naming it.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        Looked up as :func:`resolve` says.
+    kind : str
+        What the file should be (``"TOML"``, ``"CSV"``), for the messages.
+
+    Returns
+    -------
+    text : str
+    path : pathlib.Path
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> read_text(folder, "CSV")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ledlib.errors.LedlibError: ...: is a directory, not a CSV file
+    """
+    path = resolve(path)
+    try:
+        with open(path, "rb") as handle:
+            raw = handle.read()
+    except FileNotFoundError:
+        raise LedlibError(f"{path}: file not found") from None
+    except IsADirectoryError:
+        raise LedlibError(f"{path}: is a directory, not a {kind} file") from None
+    except OSError as err:
+        raise LedlibError(f"{path}: cannot be read: {err.strerror or err}") from None
+    try:
+        return raw.decode("utf-8"), path
+    except UnicodeDecodeError as err:
+        raise LedlibError(f"{path}: not UTF-8 text (byte 0x{raw[err.start]:02x} at position {err.start}): "
+                          f"{kind} files are UTF-8") from None
+
+
 def read_toml(path):
     """Parse a TOML file; whatever is wrong with it is a one-line :class:`LedlibError` naming it.
 
@@ -59,21 +100,7 @@ def read_toml(path):
     ...
     ledlib.errors.LedlibError: .../latin1.toml: not UTF-8 text (byte 0xfc at position 10): TOML files are UTF-8
     """
-    path = resolve(path)
-    try:
-        with open(path, "rb") as handle:
-            raw = handle.read()
-    except FileNotFoundError:
-        raise LedlibError(f"{path}: file not found") from None
-    except IsADirectoryError:
-        raise LedlibError(f"{path}: is a directory, not a TOML file") from None
-    except OSError as err:
-        raise LedlibError(f"{path}: cannot be read: {err.strerror or err}") from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as err:
-        raise LedlibError(f"{path}: not UTF-8 text (byte 0x{raw[err.start]:02x} at position {err.start}): "
-                          f"TOML files are UTF-8") from None
+    text, path = read_text(path, "TOML")
     try:
         return tomllib.loads(text), path
     except tomllib.TOMLDecodeError as err:

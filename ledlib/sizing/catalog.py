@@ -21,7 +21,7 @@ from pathlib import Path
 import pandas as pd
 
 from ..errors import LedlibError
-from ..files import resolve
+from ..files import read_text, resolve
 from ..validate import real_number
 
 DEFAULT_CATALOG = "data/actuators"
@@ -105,16 +105,7 @@ def _number(cell, column, where):
 
 def _read_rows(path):
     """The header and the rows (with their line numbers) of a UTF-8 CSV file."""
-    try:
-        text = path.read_bytes().decode("utf-8")
-    except FileNotFoundError:
-        raise LedlibError(f"{path}: file not found") from None
-    except IsADirectoryError:
-        raise LedlibError(f"{path}: is a directory, not a CSV file") from None
-    except OSError as err:
-        raise LedlibError(f"{path}: cannot be read: {err.strerror or err}") from None
-    except UnicodeDecodeError as err:
-        raise LedlibError(f"{path}: not UTF-8 text (position {err.start})") from None
+    text, path = read_text(path, "CSV")
     reader = csv.reader(text.splitlines(keepends=True))
     try:
         header = next(reader, None)

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import LedlibError
-from ..files import resolve
+from ..files import read_text
 from ..validate import real_array
 
 
@@ -134,15 +134,7 @@ def read_trajectory_csv(path, n):
     >>> cycle.qd[:, 0].round(9).tolist(), cycle.qdd[:, 0].round(9).tolist()
     ([0.0, 0.2, 0.4, 0.6], [2.0, 2.0, 2.0, 2.0])
     """
-    path = resolve(path)
-    try:
-        text = path.read_bytes().decode("utf-8")
-    except FileNotFoundError:
-        raise LedlibError(f"{path}: file not found") from None
-    except IsADirectoryError:
-        raise LedlibError(f"{path}: is a directory, not a CSV file") from None
-    except (OSError, UnicodeDecodeError) as err:
-        raise LedlibError(f"{path}: cannot be read as UTF-8 text: {getattr(err, 'strerror', None) or err}") from None
+    text, path = read_text(path, "CSV")
     rows = [row for row in csv.reader(text.splitlines()) if row]
     if not rows:
         raise LedlibError(f"{path}: empty file: expected a header t_s, q1..q{n}")
