@@ -20,7 +20,8 @@ def plot_versus_speed(axes, speeds, curves, ylabel, limit=None, thresholds=None,
     speeds : array_like, (M,)
         Speed factors.
     curves : dict of str to array_like (M, n)
-        Label → value per speed and joint (column j−1 is joint j), in the unit of ``ylabel``.
+        Label → value per speed and joint (column j−1 is joint j), in the unit of ``ylabel``;
+        NaN is not drawn.
     ylabel : str
         With the unit.
     limit : float, optional
@@ -61,8 +62,14 @@ def plot_versus_speed(axes, speeds, curves, ylabel, limit=None, thresholds=None,
         if limit is not None:
             ax.axhline(limit, color="r", lw=1, label="limit")
         if log:
+            from matplotlib.ticker import NullFormatter, NullLocator
+
             ax.set_xscale("log")
             ax.set_yscale("log")
+            ax.yaxis.set_minor_formatter(NullFormatter())
+            if speeds.size <= 8:   # a few swept speeds: label those, not the decades
+                ax.set_xticks(speeds, [f"{s:g}" for s in speeds])
+                ax.xaxis.set_minor_locator(NullLocator())
         ax.set_title(f"joint {j + 1}", fontsize=10)
         ax.set_xlabel("speed factor")
         ax.grid(True, which="both", lw=0.3)
@@ -107,7 +114,7 @@ def plot_strategy_bars(ax, strategies, values, ylabel, log=False):
     ax.set_xticks(joints, [f"joint {j}" for j in joints])
     ax.set_ylabel(ylabel)
     ax.grid(alpha=0.3, axis="y")
-    ax.legend(fontsize=7)
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))   # beside the bars, never over them
     return bars
 
 
