@@ -10,10 +10,10 @@ import argparse
 import contextlib
 import os
 import signal
-import stat
 import sys
 import threading
 
+from .control.command import HELP as CONTROL_HELP
 from .errors import LedlibError
 from .sizing.command import HELP as SIZE_HELP
 
@@ -50,98 +50,15 @@ row (compare ratios between machines, not seconds). A --samples count whose arra
 fit in the available memory is refused before anything runs.
 """
 
-#: The largest robot or workcell file read, bytes (the project's are a few kB).
-MAX_INPUT_BYTES = 1_000_000
-
-
-def _check_input(option, value):
-    """Refuse an input file that is not a regular file of sane size, naming the option.
-
-    A missing file is left to the loader (its own message). A device such as ``/dev/zero``
-    would be read without end, so only regular files pass.
-
-    >>> _check_input("--robot", "/dev/zero")
-    Traceback (most recent call last):
-    ledlib.errors.LedlibError: --robot /dev/zero: is not a regular file (a device, FIFO or socket)
-    """
-    from .files import resolve
-
-    try:
-        info = os.stat(resolve(value))
-    except FileNotFoundError:
-        return
-    except OSError as err:
-        raise LedlibError(f"{option} {value}: {err.strerror}") from None
-    if stat.S_ISDIR(info.st_mode):
-        raise LedlibError(f"{option} {value}: is a directory, not a TOML file")
-    if not stat.S_ISREG(info.st_mode):
-        raise LedlibError(f"{option} {value}: is not a regular file (a device, FIFO or socket)")
-    if info.st_size > MAX_INPUT_BYTES:
-        raise LedlibError(f"{option} {value}: is {info.st_size} bytes, more than the {MAX_INPUT_BYTES} "
-                          f"a robot or workcell TOML file may have")
-
-
 def _load(option, loader, value):
     """``loader(value)`` with an unreadable file turned into a one-line error naming ``option``."""
-    _check_input(option, value)
+    from .files import check_input_file
+
+    check_input_file(option, value)
     try:
         return loader(value)
     except OSError as err:
         raise LedlibError(f"{option} {value}: {err.strerror or err}") from None
-
-
-def check_csv_target(value, inputs=()):
-    """Every check of ``--csv PATH``, made before the slow computation; returns what is written.
-
-    Parameters
-    ----------
-    value : str
-        The ``--csv`` argument; ``"-"`` is standard output.
-    inputs : sequence of (str, str)
-        ``(option, path)`` of the input files, which the CSV may not overwrite.
-
-    Returns
-    -------
-    pathlib.Path or None
-        The file that will be written (symbolic links followed), None for standard output.
-
-    Raises
-    ------
-    LedlibError
-        One line naming the option and the path: empty, a directory, a missing folder, a
-        folder one cannot write to, a name too long, a block device (see
-        :func:`ledlib.files.check_output_path`), an input file, or an existing file of the
-        project's ``data/`` folder.
-
-    Examples
-    --------
-    >>> check_csv_target("-") is None
-    True
-    >>> check_csv_target("/no/such/folder/x.csv")
-    Traceback (most recent call last):
-    ledlib.errors.LedlibError: --csv /no/such/folder/x.csv: folder /no/such/folder does not exist
-    >>> check_csv_target("data/workcell.toml", [("--workcell", "data/workcell.toml")])
-    Traceback (most recent call last):
-    ledlib.errors.LedlibError: --csv data/workcell.toml: is the --workcell file; refusing to overwrite an input
-    """
-    from .files import DATA_DIR, check_output_path, resolve
-
-    if value == "-":
-        return None
-    if not value:
-        raise LedlibError("--csv: the path is empty; give a file name, or '-' for standard output")
-    try:
-        target = check_output_path(value)
-    except LedlibError as err:
-        raise LedlibError(f"--csv {err}") from None
-    for option, path in inputs:
-        with contextlib.suppress(OSError):
-            if target.exists() and os.path.samefile(target, resolve(path)):
-                raise LedlibError(f"--csv {value}: is the {option} file; refusing to overwrite an input")
-    if target.exists() and DATA_DIR.resolve() in target.parents:
-        raise LedlibError(f"--csv {value}: is the project's data file {target.relative_to(DATA_DIR.resolve())}; "
-                          f"refusing to overwrite it")
-    return target
 
 
 def add_case_arguments(parser):
@@ -172,7 +89,7 @@ def add_case_arguments(parser):
 def run_case(args):
     """Build the case, print its summary, write the CSV if asked; returns the exit status 0.
 
-    Every argument and file is checked first (:func:`check_csv_target`), then the case is
+    Every argument and file is checked first (:func:`ledlib.files.check_output_target`), then the case is
     built. With ``--csv -`` the CSV goes to standard output and the summary to standard error.
 
     Raises :class:`LedlibError` for a bad file or argument; :func:`main` turns it into a
@@ -186,11 +103,12 @@ def run_case(args):
     0
     """
     from .cases import build_case, csv_columns, summary, write_csv
+    from .files import check_output_target
     from .model.robot_file import load_robot
     from .workcell import load_workcell
 
     if args.csv is not None:
-        check_csv_target(args.csv, [("--robot", args.robot), ("--workcell", args.workcell)])
+        check_output_target(args.csv, "--csv", [("--robot", args.robot), ("--workcell", args.workcell)])
     robot = _load("--robot", load_robot, args.robot)
     workcell = _load("--workcell", load_workcell, args.workcell)
     table = build_case(args.case, robot, workcell, move_time_s=args.move_time)
@@ -249,12 +167,32 @@ def run_bench(args):
           f"ratios to the first row")
     print(table.to_string(index=False, formatters={
         "us_per_sample": "{:.3f}".format, "ratio_to_reference": "{:.3f}".format, "max_rel_diff": "{:.1e}".format}))
+    from .control.bench import control_benchmark
     from .sizing.bench import sizing_benchmark
 
     print("\nactuator sizing: the whole selection on the defaults, and a 1000-variant design sweep")
     print(sizing_benchmark().to_string(index=False, formatters={"seconds": "{:.3f}".format,
                                                                 "ms_per_variant": "{:.2f}".format}))
+    print("\nclosed-loop simulation (RK4, 5 ms steps): one run, and a 50-scenario sweep of case I "
+          "(10 speeds x 5 strategies) advanced as one batch")
+    print(control_benchmark().to_string(index=False, formatters={
+        "simulated_s": "{:.2f}".format, "wall_s": "{:.2f}".format, "simulated_s_per_wall_s": "{:.1f}".format,
+        "compile_s": "{:.2f}".format}))
     return 0
+
+
+def add_control_arguments(parser):
+    """Options of ``python -m ledlib control`` (:func:`ledlib.control.command.add_arguments`)."""
+    from .control.command import add_arguments
+
+    add_arguments(parser)
+
+
+def run_control(args):
+    """``python -m ledlib control`` (:func:`ledlib.control.command.run`)."""
+    from .control.command import run
+
+    return run(args)
 
 
 def add_size_arguments(parser):
@@ -279,6 +217,8 @@ def run_size(args):
 COMMANDS = {
     "bench": ("time inverse dynamics beside pinocchio", BENCH_HELP, add_bench_arguments, run_bench),
     "case": ("the paper's obstacle cases: summary and CSV", CASE_HELP, add_case_arguments, run_case),
+    "control": ("the arm under control: one case, one strategy; tracking error and torques", CONTROL_HELP,
+                add_control_arguments, run_control),
     "size": ("actuator sizing: requirements, motor + gear per joint, margins, report", SIZE_HELP,
              add_size_arguments, run_size),
 }

@@ -302,3 +302,98 @@ def write_text_safely(path, write, *, encoding="utf-8"):
             os.unlink(temp)
         raise
     return Path(path)
+
+
+#: The largest input file the commands read, bytes, by kind (the project's TOML files are a few kB).
+MAX_INPUT_BYTES = {"TOML": 1_000_000, "CSV": 200_000_000}
+
+
+def check_input_file(option, value, kind="TOML"):
+    """Refuse, naming the option, an input that is not a regular file of sane size.
+
+    A device such as ``/dev/zero`` would be read without end, so only regular files pass.
+
+    Parameters
+    ----------
+    option : str
+        The command-line option (``"--robot"``).
+    value : str
+        Its path.
+    kind : {"TOML", "CSV"}
+        What the file should be; sets the size limit (:data:`MAX_INPUT_BYTES`).
+
+    Examples
+    --------
+    >>> check_input_file("--robot", "/dev/zero")
+    Traceback (most recent call last):
+    ledlib.errors.LedlibError: --robot /dev/zero: is not a regular file (a device, FIFO or socket)
+    """
+    try:
+        info = os.stat(resolve(value))
+    except FileNotFoundError:
+        raise LedlibError(f"{option} {value}: file not found") from None
+    except OSError as err:
+        raise LedlibError(f"{option} {value}: {err.strerror}") from None
+    if stat.S_ISDIR(info.st_mode):
+        raise LedlibError(f"{option} {value}: is a directory, not a {kind} file")
+    if not stat.S_ISREG(info.st_mode):
+        raise LedlibError(f"{option} {value}: is not a regular file (a device, FIFO or socket)")
+    if info.st_size > MAX_INPUT_BYTES[kind]:
+        raise LedlibError(f"{option} {value}: is {info.st_size} bytes, more than the {MAX_INPUT_BYTES[kind]} "
+                          f"a {kind} input may have")
+
+
+def check_output_target(value, option="--csv", inputs=(), stdout=True):
+    """Every check of an output option, made before the slow work; returns the file to write.
+
+    Parameters
+    ----------
+    value : str
+        The option's path; ``"-"`` is standard output where ``stdout`` allows it.
+    option : str
+        The option, for the messages.
+    inputs : sequence of (str, str)
+        ``(option, path)`` of the input files, which the output may not overwrite.
+    stdout : bool
+        Whether ``"-"`` (standard output) is allowed.
+
+    Returns
+    -------
+    pathlib.Path or None
+        The file that will be written (symbolic links followed), None for standard output.
+
+    Raises
+    ------
+    LedlibError
+        One line naming the option and the path: empty, a directory, a missing folder, a
+        folder one cannot write to, a name too long, a block device (:func:`check_output_path`),
+        an input file, or an existing file of the project's ``data/`` folder.
+
+    Examples
+    --------
+    >>> check_output_target("-") is None
+    True
+    >>> check_output_target("/no/such/folder/x.csv")
+    Traceback (most recent call last):
+    ledlib.errors.LedlibError: --csv /no/such/folder/x.csv: folder /no/such/folder does not exist
+    >>> check_output_target("data/workcell.toml", inputs=[("--workcell", "data/workcell.toml")])
+    Traceback (most recent call last):
+    ledlib.errors.LedlibError: --csv data/workcell.toml: is the --workcell file; refusing to overwrite an input
+    """
+    if value == "-" and stdout:
+        return None
+    if not value:
+        hint = ", or '-' for standard output" if stdout else ""
+        raise LedlibError(f"{option}: the path is empty; give a file name{hint}")
+    try:
+        target = check_output_path(value)
+    except LedlibError as err:
+        raise LedlibError(f"{option} {err}") from None
+    for other, path in inputs:
+        with contextlib.suppress(OSError):
+            if target.exists() and os.path.samefile(target, resolve(path)):
+                raise LedlibError(f"{option} {value}: is the {other} file; refusing to overwrite an input")
+    if target.exists() and DATA_DIR.resolve() in target.parents:
+        raise LedlibError(f"{option} {value}: is the project's data file {target.relative_to(DATA_DIR.resolve())}; "
+                          f"refusing to overwrite it")
+    return target

@@ -20,7 +20,15 @@ import ledlib.cases
 from ledlib import bench, cli
 from ledlib.cases import CSV_COLUMNS
 from ledlib.errors import LedlibError
-from ledlib.files import TEMP_PREFIX, TEMP_SUFFIX, check_output_path, resolve, write_text_safely
+from ledlib.files import (
+    MAX_INPUT_BYTES,
+    TEMP_PREFIX,
+    TEMP_SUFFIX,
+    check_output_path,
+    check_output_target,
+    resolve,
+    write_text_safely,
+)
 from ledlib.validate import available_memory_bytes
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -389,7 +397,7 @@ def _file(name, content):
     ("--robot", _file("empty.toml", b""), "links"),
     ("--robot", _file("latin1.toml", b"name = 'bra\xe7o'\n"), "UTF-8"),
     ("--robot", lambda tmp: "/dev/null", "not a regular file"),
-    ("--robot", _file("big.toml", b"#" * (cli.MAX_INPUT_BYTES + 1)), "bytes"),
+    ("--robot", _file("big.toml", b"#" * (MAX_INPUT_BYTES["TOML"] + 1)), "bytes"),
     ("--workcell", lambda tmp: tmp / "missing.toml", "file not found"),
     ("--workcell", lambda tmp: tmp, "is a directory"),
     ("--workcell", _file("bad.toml", b"[[["), "TOML"),
@@ -445,7 +453,7 @@ def test_readme_commands_run_from_a_fresh_clone_as_written():
         if "--help" not in words:
             args = cli.build_parser().parse_args(words[3:])
             if args.command == "case":
-                cli.check_csv_target(args.csv or "-")
+                check_output_target(args.csv or "-")
                 for path in (args.robot, args.workcell):
                     assert resolve(path).is_file(), line
 

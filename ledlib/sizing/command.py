@@ -7,8 +7,6 @@ This module imports nothing heavy until :func:`run`, so building the parser stay
 """
 
 import math
-import os
-import stat
 import sys
 
 from ..errors import LedlibError
@@ -17,7 +15,6 @@ DEFAULT_ROBOT = "data/robots/paper_arm.toml"
 DEFAULT_WORKCELL = "data/workcell.toml"
 DEFAULT_CATALOG = "data/actuators"
 #: The largest input read, bytes: a robot or workcell TOML, or a trajectory CSV.
-MAX_INPUT_BYTES = {"toml": 1_000_000, "csv": 200_000_000}
 
 HELP = """\
 Size the drives of an arm: per joint, the duty-cycle requirements (peak, RMS and cube-mean
@@ -76,51 +73,15 @@ def add_arguments(parser):
     parser.add_argument("--report", default=None, metavar="PATH.html", help="write a self-contained HTML report")
 
 
-def _check_input(option, value, kind):
-    """An input must be a regular file of sane size (a device like /dev/zero would be read forever)."""
+def _check_folder(option, value):
+    """The catalog option must name an existing folder."""
     from ..files import resolve
 
-    try:
-        info = os.stat(resolve(value))
-    except FileNotFoundError:
-        raise LedlibError(f"{option} {value}: file not found") from None
-    except OSError as err:
-        raise LedlibError(f"{option} {value}: {err.strerror}") from None
-    if kind == "dir":
-        if not stat.S_ISDIR(info.st_mode):
-            raise LedlibError(f"{option} {value}: is not a folder of catalog CSV files")
-        return
-    if stat.S_ISDIR(info.st_mode):
-        raise LedlibError(f"{option} {value}: is a directory, not a {kind.upper()} file")
-    if not stat.S_ISREG(info.st_mode):
-        raise LedlibError(f"{option} {value}: is not a regular file (a device, FIFO or socket)")
-    if info.st_size > MAX_INPUT_BYTES[kind]:
-        raise LedlibError(f"{option} {value}: is {info.st_size} bytes, more than the {MAX_INPUT_BYTES[kind]} "
-                          f"a {kind.upper()} input may have")
-
-
-def _check_output(option, value, inputs):
-    """Every check of an output path before the work; returns the file to write (None: stdout)."""
-    from ..files import DATA_DIR, check_output_path, resolve
-
-    if value == "-" and option == "--csv":
-        return None
-    if not value:
-        raise LedlibError(f"{option}: the path is empty; give a file name")
-    try:
-        target = check_output_path(value)
-    except LedlibError as err:
-        raise LedlibError(f"{option} {err}") from None
-    for other, path in inputs:
-        try:
-            if target.exists() and os.path.samefile(target, resolve(path)):
-                raise LedlibError(f"{option} {value}: is the {other} file; refusing to overwrite an input")
-        except OSError:
-            pass
-    if target.exists() and DATA_DIR.resolve() in target.parents:
-        raise LedlibError(f"{option} {value}: is the project's data file {target.relative_to(DATA_DIR.resolve())}; "
-                          f"refusing to overwrite it")
-    return target
+    folder = resolve(value)
+    if not folder.exists():
+        raise LedlibError(f"{option} {value}: file not found")
+    if not folder.is_dir():
+        raise LedlibError(f"{option} {value}: is not a folder of catalog CSV files")
 
 
 def _number(option, value, low, high=math.inf):
@@ -157,20 +118,22 @@ def run(args, figures=None):
     Traceback (most recent call last):
     ledlib.errors.LedlibError: --payload -1.0: must be a number from 0 to 1000
     """
+    from ..files import check_input_file, check_output_target
+
     payload = _number("--payload", args.payload, 0.0, 1000.0)
     safety = _number("--safety", args.safety, 1.0, 100.0)
     move_time = args.move_time  # the cases check it and name the real limit (too fast to sample, memory)
-    _check_input("--robot", args.robot, "toml")
-    _check_input("--catalog", args.catalog, "dir")
+    check_input_file("--robot", args.robot, "TOML")
+    _check_folder("--catalog", args.catalog)
     trajectories = args.trajectory or []
     for path in trajectories:
-        _check_input("--trajectory", path, "csv")
+        check_input_file("--trajectory", path, "CSV")
     if not trajectories:
-        _check_input("--workcell", args.workcell, "toml")
+        check_input_file("--workcell", args.workcell, "TOML")
     inputs = [("--robot", args.robot), ("--workcell", args.workcell)] + [("--trajectory", t) for t in trajectories]
-    csv_target = _check_output("--csv", args.csv, inputs) if args.csv is not None else None
+    csv_target = check_output_target(args.csv, "--csv", inputs) if args.csv is not None else None
     if args.report is not None:
-        _check_output("--report", args.report, inputs)
+        check_output_target(args.report, "--report", inputs, stdout=False)
     from ..files import read_toml
     from ..model.robot_file import robot_from_dict
     from ..workcell import load_workcell
