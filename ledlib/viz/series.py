@@ -198,7 +198,8 @@ def plot_pairs(axes, t, values, pairs, ylabel, spans=(), via=None, symbol="$D_{{
     >>> lines = plot_pairs(axes, [0, 1], np.ones((2, 4, 4)), [(1, 1), (2, 4)], "kg·m²")
     >>> axes[1].get_title()
     '$D_{24}$'
-    >>> _ = plot_pairs(axes, [0, 1], np.ones((2, 4, 4)), [(1, 1), (2, 3)], "N·m", symbol=r"$D_{{{i}{j}}}\,\ddot q_{{{j}}}$")
+    >>> coupling = r"$D_{{{i}{j}}}\,\ddot q_{{{j}}}$"
+    >>> _ = plot_pairs(axes, [0, 1], np.ones((2, 4, 4)), [(1, 1), (2, 3)], "N·m", symbol=coupling)
     >>> print(axes[1].get_title())
     $D_{23}\,\ddot q_{3}$
     """
