@@ -11,7 +11,7 @@ from ledlib.files import DATA_DIR
 from ledlib.sizing import load_catalog, load_materials, pair_table
 from ledlib.sizing.checks import Rules
 
-REFERENCE = "/work/shared/reference"
+REFERENCE = DATA_DIR.parent.parent / "shared" / "reference"  # ../shared beside the checkout, as in CI
 CATALOG = DATA_DIR / "actuators"
 
 
