@@ -1,8 +1,10 @@
 """Every printed equation of :mod:`ledlib.paper.equations` beside ledlib's derivation, judged
-by :mod:`ledlib.paper.judge`: :func:`verdicts`, in the paper's order.
+by :mod:`ledlib.paper.judge`: :func:`verdicts`, in the paper's order, and :func:`verdict_table`,
+the same as one table to read.
 """
 
 import functools
+import re
 
 import numpy as np
 import sympy as sp
@@ -346,3 +348,43 @@ def verdicts():
     rod_J = sp.Matrix(pseudo_inertia(_m, *rod(_m, _l)))
     out.append(_matrix("33", "J_i (rod)", EQ33, rod_J, "rod along −x_i from frame i's origin"))
     return out
+
+
+_READABLE = ((re.compile(r"\\ddot\{q\}_\{(\w+)\}"), "q̈\\1"), (re.compile(r"\\dot\{q\}_\{(\w+)\}"), "q̇\\1"),
+             (re.compile(r"([A-Za-z])_\{(\w+)\}"), "\\1\\2"), (re.compile(r"\b([CDTh])_(\d+)"), "\\1\\2"),
+             (re.compile(r"\*\*2\b"), "²"),
+             (re.compile(r"\*"), "·"))
+
+
+def _readable(text):
+    """A detail line with sympy's ``\\dot{q}_{3}*h_{334}`` (and ``h_334``) written ``q̇3·h334`` (display only)."""
+    for pattern, replacement in _READABLE:
+        text = pattern.sub(replacement, text)
+    return text
+
+
+def verdict_table():
+    """Every verdict of :func:`verdicts` as one table, a row per printed coefficient.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``eq`` (the paper's equation number, str), ``name`` (what it defines),
+        ``equal`` (bool), ``reading`` (numbering and angle reading used) and ``what differs``
+        (the verdict's details joined by "; ", with sympy's ``\\dot{q}_{3}*h_{334}`` written
+        ``q̇3·h334``; empty where printed and derived agree), in the paper's order.
+
+    Examples
+    --------
+    >>> table = verdict_table()
+    >>> list(table.columns)
+    ['eq', 'name', 'equal', 'reading', 'what differs']
+    >>> row = table[table["eq"] == "31"].iloc[0]
+    >>> bool(row["equal"]), row["what differs"].split("; ")[-1]
+    (False, 'derived − printed = q̇3·q̇4·h334')
+    """
+    import pandas as pd
+
+    rows = [{"eq": v.eq, "name": v.name, "equal": v.equal, "reading": v.reading,
+             "what differs": "; ".join(_readable(d) for d in v.details)} for v in verdicts()]
+    return pd.DataFrame(rows, columns=["eq", "name", "equal", "reading", "what differs"])
