@@ -55,6 +55,9 @@ class CaseResponse(FieldsByKey):
         Via-point times, s, and names.
     stats : TorqueStats
         Of the whole route (:func:`ledlib.cases.torque_stats`).
+    case_stats : TorqueStats
+        Of the case-specific part 7 → 9 only (``torque_stats(table, "case")``), where the
+        cases differ; the whole-route peaks are the same in both.
     clearance : Clearance
         :func:`ledlib.cases.min_clearance`.
     tool : ToolPeaks
@@ -76,6 +79,7 @@ class CaseResponse(FieldsByKey):
     spans: list = None
     via: tuple = None
     stats: TorqueStats = None
+    case_stats: TorqueStats = None
     clearance: Clearance = None
     tool: ToolPeaks = None
 
@@ -132,18 +136,60 @@ def case_response(case, m1, m2, m3, m4, l1, l2, l3, l4, payload_kg=0.0, move_tim
     spans = [(float(table.t[table.locked][0]), float(table.t[table.locked][-1]))] if table.locked.any() else []
     return CaseResponse(error=None, title=CASE_TITLES[table.case], t=table.t, T=table.T, inertial=table.inertial,
                         h=table.h, C=table.C, spans=spans, via=(table.starts, table.route),
-                        stats=torque_stats(table), clearance=min_clearance(table), tool=tool_peaks(table))
+                        stats=torque_stats(table), case_stats=torque_stats(table, "case"),
+                        clearance=min_clearance(table), tool=tool_peaks(table))
 
 
-def render_response(response):
-    """Summary text and one figure (T and its parts per joint) of a :func:`case_response`.
+def _peaks(stats):
+    return ", ".join(f"T{j + 1} {p:.1f}" for j, p in enumerate(stats.peak_Nm)) + " N·m"
 
-    The text gives the duration, peak torques, minimum clearance and the peak tool speed and
-    acceleration, with a ``WARNING:`` for every workcell tool limit the move time breaks.
+
+def response_text(response):
+    """The panel's summary of a :func:`case_response`: peaks over the route and over 7 → 9.
+
+    The first line gives the duration, the peak |T| of each joint over the whole route, the
+    minimum clearance and the peak tool speed and acceleration; the second the peak |T| over
+    7 → 9 alone, where the two cases differ; then a ``WARNING:`` for every workcell tool limit
+    the move time breaks.
 
     Parameters
     ----------
     response : CaseResponse
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> print(response_text(case_response("2", 8, 5, 3, 1.5, 0.4, 0.4, 0.35, 0.15)).splitlines()[1])
+    over 7→9 (where the cases differ): peak |T| T1 1.4, T2 35.6, T3 8.3, T4 0.9 N·m
+    """
+    if response.error:
+        return f"{response.title}: cannot build the route: {response.error}"
+    stats, where, tool = response.stats, response.clearance, response.tool
+    return (f"{response.title}: duration {stats.duration_s:.2f} s; peak |T| {_peaks(stats)}; "
+            f"minimum clearance {where.clearance_m * 1000:.0f} mm (link {where.link}); "
+            f"peak tool speed {tool.speed_m_s:.2f} m/s, acceleration {tool.acceleration_m_s2:.2f} m/s²"
+            f"\nover 7→9 (where the cases differ): peak |T| {_peaks(response.case_stats)}"
+            + "".join(f"\nWARNING: {warning}" for warning in tool.warnings))
+
+
+def render_response(response, reference=None, ylim=None):
+    """Summary text and one figure (T and its parts per joint) of a :func:`case_response`.
+
+    The text is :func:`response_text`. Given a ``reference`` (the panel's default response),
+    its total T is drawn faintly behind the new curves, and given ``ylim`` (the default
+    figure's limits) each joint's axis keeps them, widened only on a side a curve leaves, so
+    a change shows as a change of the curves and not of the tick labels.
+
+    Parameters
+    ----------
+    response : CaseResponse
+    reference : CaseResponse, optional
+        Drawn as a faint grey "default T" when it differs from ``response``.
+    ylim : sequence of (float, float), optional
+        Per joint, the y limits to keep, N·m.
 
     Returns
     -------
@@ -156,22 +202,134 @@ def render_response(response):
     >>> text, figures = render_response(CaseResponse(error="point 7 is out of reach", title="case I"))
     >>> text, figures
     ('case I: cannot build the route: point 7 is out of reach', [])
+    >>> base = case_response("1", 8, 5, 3, 1.5, 0.4, 0.4, 0.35, 0.15)
+    >>> limits = [ax.get_ylim() for ax in render_response(base)[1][0].axes]
+    >>> lighter = case_response("1", 8, 5, 3, 1.4, 0.4, 0.4, 0.35, 0.15)
+    >>> fig = render_response(lighter, reference=base, ylim=limits)[1][0]
+    >>> [ax.get_ylim() for ax in fig.axes] == limits, fig.axes[0].get_lines()[0].get_label()
+    (True, 'default T')
     """
+    text = response_text(response)
     if response.error:
-        return f"{response.title}: cannot build the route: {response.error}", []
-    stats, where, tool = response.stats, response.clearance, response.tool
-    text = (f"{response.title}: duration {stats.duration_s:.2f} s; peak |T| "
-            + ", ".join(f"T{j + 1} {p:.1f}" for j, p in enumerate(stats.peak_Nm))
-            + f" N·m; minimum clearance {where.clearance_m * 1000:.0f} mm (link {where.link}); "
-            f"peak tool speed {tool.speed_m_s:.2f} m/s, acceleration {tool.acceleration_m_s2:.2f} m/s²"
-            + "".join(f"\nWARNING: {warning}" for warning in tool.warnings))
+        return text, []
+    fig, artists = draw_response(response, reference)
+    _keep_ylim(fig.axes, ylim, _shown(response, artists))
+    return text, [fig]
+
+
+def _parts(response):
+    return {"total T": response.T, "inertial D q̈": response.inertial, "velocity h": response.h,
+            "gravity C": response.C}
+
+
+def _differs(reference, response):
+    return reference is not None and not reference.error and not (
+        reference.T.shape == response.T.shape and np.array_equal(reference.T, response.T))
+
+
+def _shown(response, artists):
+    """Every array drawn, (N, n) each: what the y limits must hold."""
+    return [*_parts(response).values(), *([artists["reference"].T] if artists["reference"] is not None else [])]
+
+
+def draw_response(response, reference=None):
+    """A new figure of a response (and a reference's total T, faint) and the artists that move.
+
+    Parameters
+    ----------
+    response : CaseResponse
+        Not an error.
+    reference : CaseResponse, optional
+        Its T is drawn faintly ("default T") when it differs from ``response``.
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+    artists : dict
+        For :func:`update_response_figure`: ``"lines"`` ((label, joint) → Line2D), the
+        ``"reference"`` drawn (or None), the via-point ``"via"`` markers per axis and the
+        drawing's ``"shape"``.
+
+    Examples
+    --------
+    >>> fig, artists = draw_response(case_response("1", 8, 5, 3, 1.5, 0.4, 0.4, 0.35, 0.15))
+    >>> len(fig.axes), len(artists["lines"]), artists["shape"]
+    (4, 16, (False, 0, 9))
+    """
     fig = Figure(figsize=(13, 3.2), layout="constrained")
     axes = fig.subplots(1, response.T.shape[1])
-    plot_joint_series(
-        axes, response.t, {"total T": response.T, "inertial D q̈": response.inertial,
-                           "velocity h": response.h, "gravity C": response.C},
-        "torque (N·m)", spans=response.spans, via=response.via)
-    return text, [fig]
+    drawn = _differs(reference, response)
+    if drawn:
+        for ax, column in zip(axes, reference.T.T, strict=True):
+            ax.plot(reference.t, column, color="0.55", lw=2.5, alpha=0.45, label="default T", zorder=1)
+    lines = plot_joint_series(axes, response.t, _parts(response), "torque (N·m)", spans=response.spans,
+                              via=response.via)
+    data = set(lines.values())
+    via = [([line for line in ax.get_lines()[int(drawn):] if line not in data], list(ax.texts))  # past the faint T
+           for ax in axes]
+    return fig, {"lines": lines, "reference": reference if drawn else None, "via": via,
+                 "shape": (drawn, len(response.spans), len(response.via[0]))}
+
+
+def _keep_ylim(axes, ylim, shown):
+    """Keep each axis's y limits, widened (to the autoscaled side) only where a curve leaves them."""
+    if ylim is None:
+        return
+    low = np.min([np.min(values, axis=0) for values in shown], axis=0)
+    high = np.max([np.max(values, axis=0) for values in shown], axis=0)
+    for ax, (lo, hi), data_lo, data_hi in zip(axes, ylim, low, high, strict=True):
+        auto_lo, auto_hi = ax.get_ylim()
+        ax.set_ylim(lo if data_lo >= lo else min(auto_lo, lo), hi if data_hi <= hi else max(auto_hi, hi))
+
+
+def update_response_figure(fig, artists, response, reference=None, ylim=None):
+    """Redraw a :func:`render_response` figure for a new response in place (``set_data``).
+
+    The lines, the locked spans and the via-point markers move; the axes, titles, legend and
+    layout stay, which is faster than a new figure. Only possible when the new drawing has
+    the same parts as the old (the reference shown or not, as many spans and via points).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    artists : dict
+        What :func:`_draw_response` returned with ``fig``.
+    response, reference, ylim
+        As in :func:`render_response`.
+
+    Returns
+    -------
+    bool
+        True if ``fig`` now shows ``response``; False (``fig`` untouched) if it needs a new figure.
+
+    Examples
+    --------
+    >>> base = case_response("2", 8, 5, 3, 1.5, 0.4, 0.4, 0.35, 0.15)
+    >>> fig, artists = draw_response(base, None)
+    >>> slow = case_response("2", 8, 5, 3, 1.5, 0.4, 0.4, 0.35, 0.15, move_time_s=5.0)
+    >>> update_response_figure(fig, artists, slow), round(fig.axes[0].patches[0].get_width(), 6)
+    (True, 5.0)
+    >>> update_response_figure(fig, artists, slow, reference=base)  # the faint curve is new
+    False
+    """
+    if response.error or artists["shape"] != (_differs(reference, response), len(response.spans),
+                                              len(response.via[0])):
+        return False
+    parts = _parts(response)
+    for (label, joint), line in artists["lines"].items():
+        line.set_data(response.t, parts[label][:, joint - 1])
+    for ax, (marks, names) in zip(fig.axes, artists["via"], strict=True):
+        for rectangle, (start, end) in zip(ax.patches, response.spans, strict=True):
+            rectangle.set_x(start)
+            rectangle.set_width(end - start)
+        for line, name, time in zip(marks, names, response.via[0], strict=True):
+            line.set_xdata([time, time])
+            name.xy = (time, 1.0)
+        ax.set_autoscaley_on(True)  # _keep_ylim widens to where a new figure would autoscale
+        ax.relim()
+        ax.autoscale_view()
+    _keep_ylim(fig.axes, ylim, _shown(response, artists))
+    return True
 
 
 def case_torque_panel(case, move_time_s=None):
@@ -207,5 +365,20 @@ def case_torque_panel(case, move_time_s=None):
     controls |= {f"l{i}": slider(f"l{i}", length, 0.05, 0.8, 0.01, "m") for i, length in enumerate(lengths, 1)}
     controls["payload_kg"] = slider("payload", 0.0, 0.0, 5.0, 0.1, "kg")
     controls["move_time_s"] = slider("move time 7..9", float(move_time_s), 1.0, 10.0, 0.05, "s")
-    return Panel(controls, compute=lambda **values: case_response(case, **values), render=render_response,
+    default, drawn = {}, {}
+
+    def render(response):
+        reference, ylim = default.get("response"), default.get("ylim")
+        if "fig" in drawn and update_response_figure(drawn["fig"], drawn["artists"], response, reference, ylim):
+            return response_text(response), [drawn["fig"]]  # the same figure, its artists moved
+        if response.error:
+            drawn.clear()
+            return render_response(response)
+        drawn["fig"], drawn["artists"] = draw_response(response, reference)
+        _keep_ylim(drawn["fig"].axes, ylim, _shown(response, drawn["artists"]))
+        if "response" not in default:  # the first figure drawn sets the scale
+            default.update(response=response, ylim=[ax.get_ylim() for ax in drawn["fig"].axes])
+        return response_text(response), [drawn["fig"]]
+
+    return Panel(controls, compute=lambda **values: case_response(case, **values), render=render,
                  columns=3, title=f"{CASE_TITLES[case]}: change the arm and watch the torques")

@@ -63,14 +63,57 @@ def link_inertia_panel(mass=5.0, length=0.40, axis="-x"):
     """
     controls = {"mass": slider("m_i", mass, 0.1, 20.0, 0.1, "kg"),
                 "length": slider("l_i", length, 0.05, 1.5, 0.01, "m")}
+    limit = inertia_colour_limit(controls["mass"], controls["length"], axis)
 
     def compute(mass, length):
         return rod_link_inertia(mass, length, axis)
 
+    drawn = {}
+
     def render(J):
         rows = [" ".join(f"{v:9.4f}" for v in row) for row in np.round(J, 4) + 0.0]
-        fig, (ax,) = _figure(1, 4.2, 3.6)
-        show_matrix(ax, J, labels=["x", "y", "z", "1"], fmt="{:.3g}", title="J_i (rod, eq 33)")
-        return "J_i (kg·m², kg·m, kg) =\n" + "\n".join(rows), [fig]
+        if not drawn:
+            fig, (ax,) = _figure(1, 4.8, 3.6)
+            image = show_matrix(ax, J, labels=["x", "y", "z", "1"], fmt="{:.3g}", title="J_i (rod, eq 33)")
+            image.set_clim(-limit, limit)  # one colour scale for every slider position
+            bar = fig.colorbar(image, ax=ax, shrink=0.9)
+            bar.set_label("kg·m² (3×3 block), kg·m (row, column 4), kg (corner)", fontsize=8)
+            drawn.update(fig=fig, image=image)
+        else:  # the same figure, its image and numbers updated (faster than a new one)
+            drawn["image"].set_data(J)
+            scale = float(np.abs(J).max()) or 1.0
+            for text, value in zip(drawn["image"].axes.texts, J.flat, strict=True):
+                text.set_text(f"{0.0 if abs(value) <= 1e-12 * scale else value:.3g}")  # as show_matrix writes
+        for text, value in zip(drawn["image"].axes.texts, J.flat, strict=True):  # by the fixed scale
+            text.set_color("white" if abs(value) > 0.6 * limit else "black")
+        return "J_i (kg·m², kg·m, kg) =\n" + "\n".join(rows), [drawn["fig"]]
 
     return Panel(controls, compute, render, columns=2, title="rod link: mass and length")
+
+
+def inertia_colour_limit(mass_slider, length_slider, axis="-x"):
+    """The largest |J_i| entry over the sliders' whole ranges: the panel's fixed colour scale.
+
+    J_i of a rod is monotone in m and l, so the extreme is at a corner of the slider box; all
+    four corners are evaluated.
+
+    Parameters
+    ----------
+    mass_slider, length_slider : ipywidgets.FloatSlider
+        m_i (kg) and l_i (m); their ``min`` and ``max`` are used.
+    axis : str
+        As in :func:`rod_link_inertia`.
+
+    Returns
+    -------
+    float
+        In the unit of that entry (kg·m², kg·m or kg); the colour scale is ±this.
+
+    Examples
+    --------
+    >>> inertia_colour_limit(slider("m", 1.0, 0.1, 20.0, 0.1), slider("l", 0.4, 0.05, 1.5, 0.01))
+    20.0
+    """
+    corners = [rod_link_inertia(m, length, axis) for m in (mass_slider.min, mass_slider.max)
+               for length in (length_slider.min, length_slider.max)]
+    return float(np.abs(corners).max())

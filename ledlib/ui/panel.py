@@ -1,6 +1,16 @@
 """The panel machinery: sliders and :class:`Panel`, which wires controls to a compute and a plot
 function and runs its callback once with the defaults.
+
+A :class:`Panel` displays as the live widget in a kernel and, for a reader who has not run the
+cell and has no widget model (GitHub, an untrusted notebook, ``jupyter nbconvert --to html`` of
+a notebook without widget state), as a still image of its title, text and current figures
+(:meth:`Panel._repr_mimebundle_`).
 """
+
+import asyncio
+import base64
+import io
+import textwrap
 
 import ipywidgets
 
@@ -41,8 +51,13 @@ class Panel(ipywidgets.VBox):
     Whenever a control's value changes, ``compute(**values)`` runs and its result is kept in
     :attr:`result`; ``render(result)`` turns it into a text and figures, kept in :attr:`text`
     and :attr:`figures` and, inside a Jupyter kernel, shown in :attr:`output`. The callback
-    runs once with the defaults when the panel is built. The panel *is* the widget: end a
-    notebook cell with it to display it.
+    runs once with the defaults when the panel is built. :attr:`result`, :attr:`text` and
+    :attr:`figures` follow every change at once; in a kernel the redisplay (drawing the
+    figures, ~0.1–0.4 s) waits ``show_delay_s`` for further changes, so a burst of changes (arrow
+    keys on a slider) is drawn once, with the last values. The panel *is* the widget: end a
+    notebook cell with it to display it. Its display carries, next to the widget view, a PNG of
+    its title, text and current figures and a plain-text summary, which a renderer without the
+    widget's model (GitHub, an untrusted notebook, nbconvert without widget state) shows instead.
 
     Parameters
     ----------
@@ -57,10 +72,13 @@ class Panel(ipywidgets.VBox):
         The controls are laid out in this many columns.
     title : str, optional
         A line of text above the controls.
+    show_delay_s : float
+        In a kernel, how long a redisplay waits for the next change, s.
 
     Attributes
     ----------
     controls : dict of str to ipywidgets.ValueWidget
+    title : str or None
     output : ipywidgets.Output
     result : object
         The last ``compute`` result.
@@ -79,7 +97,7 @@ class Panel(ipywidgets.VBox):
     (3.0, '2x = 3.0')
     """
 
-    def __init__(self, controls, compute, render, columns=1, title=None):
+    def __init__(self, controls, compute, render, columns=1, title=None, show_delay_s=0.05):
         items = list(dict(controls).values())
         per_column = -(-len(items) // max(1, columns))
         grid = ipywidgets.HBox([ipywidgets.VBox(items[k:k + per_column]) for k in range(0, len(items), per_column)])
@@ -87,9 +105,11 @@ class Panel(ipywidgets.VBox):
         head = [ipywidgets.HTML(f"<b>{title}</b>")] if title else []
         super().__init__([*head, grid, output])
         self.controls = dict(controls)
+        self.title = title
         self.compute, self.render = compute, render
         self.output = output
         self.result, self.text, self.figures = None, "", []
+        self.show_delay_s, self._pending, self._shows = show_delay_s, None, 0
         for control in items:
             control.observe(self.refresh, names="value")
         self.refresh()
@@ -113,13 +133,142 @@ class Panel(ipywidgets.VBox):
         """
         self.result = self.compute(**self.values())
         self.text, self.figures = self.render(self.result)
-        if _in_kernel():
-            from IPython.display import clear_output, display
-            with self.output:
-                clear_output(wait=True)
-                print(self.text)
-                for fig in self.figures:
-                    display(fig)
+        if not _in_kernel():
+            return
+        try:
+            loop = asyncio.get_running_loop()
+        except RuntimeError:  # no event loop (a kernel thread): show now
+            loop = None
+        if self._pending is not None:
+            self._pending.cancel()
+        if change is None or loop is None:
+            self._show()  # the defaults, and an explicit refresh(), are shown at once
+        else:
+            self._pending = loop.call_later(self.show_delay_s, self._show)
+
+    def _show(self):
+        """Draw the figures (PNG, one pass each) and set the output's text and images at once.
+
+        The output's ``outputs`` are set directly (not printed inside ``with output:``), so a
+        redisplay that runs after the message that caused it still reaches the front end.
+        """
+        self._pending = None
+        images = [{"output_type": "display_data", "metadata": {},
+                   "data": {"image/png": base64.b64encode(_png(fig)).decode("ascii"),
+                            "text/plain": f"<figure {k + 1}>"}}
+                  for k, fig in enumerate(self.figures)]
+        self.output.outputs = ({"output_type": "stream", "name": "stdout", "text": self.text + "\n"}, *images)
+        self._shows += 1
+
+    def summary(self):
+        """The title and the text, as a reader without the widget sees them (``text/plain``).
+
+        >>> Panel({"x": slider("x", 1.0, 0.0, 2.0, 0.1)}, lambda x: x, lambda r: (f"x = {r}", []),
+        ...       title="demo").summary()
+        'demo\\nx = 1.0'
+        """
+        return "\n".join(part for part in (self.title, self.text) if part)
+
+    def _repr_mimebundle_(self, **kwargs):
+        """The widget view of ipywidgets, plus ``image/png`` and a short ``text/plain``.
+
+        JupyterLab and Notebook show the widget when its model lives in the kernel. A renderer
+        without the model shows the image instead: the title and text (:meth:`summary`) written
+        above the current figures, so the reader of the image reads what the live panel prints.
+        That is GitHub, an untrusted notebook in JupyterLab (the widget renderer is not "safe"),
+        and nbconvert or nbviewer when the notebook holds no widget state (they skip a widget
+        view whose state is missing). A notebook executed by nbclient holds the state; nbconvert
+        then embeds the widget, drawn by its JavaScript from that state, whose output holds the
+        same figures (:meth:`_show`).
+
+        >>> panel = Panel({"x": slider("x", 1.0, 0.0, 2.0, 0.1)}, lambda x: x, lambda r: (f"x = {r}", []))
+        >>> sorted(panel._repr_mimebundle_())   # no figure: no image
+        ['application/vnd.jupyter.widget-view+json', 'text/plain']
+        """
+        data = super()._repr_mimebundle_(**kwargs) or {}
+        data["text/plain"] = self.summary()
+        if self.figures:
+            width = max(fig.get_figwidth() for fig in self.figures)
+            data["image/png"] = figures_png([text_figure(self.title, self.text, width), *self.figures])
+        return data
+
+
+def text_figure(title, text, width):
+    """A figure of a panel's title (bold) and text (monospace, wrapped to the width), to head its image.
+
+    Parameters
+    ----------
+    title : str or None
+    text : str
+    width : float
+        Figure width, inches; lines longer than fit at 9 pt are wrapped.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Examples
+    --------
+    >>> fig = text_figure("demo", "x = 1.0\\ny = 2.0", 4.0)
+    >>> [t.get_text() for t in fig.texts], float(fig.get_figheight())
+    (['demo', 'x = 1.0\\ny = 2.0'], 0.7)
+    """
+    from matplotlib.figure import Figure
+    per_line = max(20, int(width * 72 / (0.62 * 9)) - 4)  # DejaVu Sans Mono: 0.6 em a character
+    lines = [wrapped for line in text.splitlines()
+             for wrapped in (textwrap.wrap(line, per_line, subsequent_indent="  ", drop_whitespace=False) or [""])]
+    head = 0.25 if title else 0.0
+    height = round(0.1 + head + 0.15 * len(lines) + 0.05, 2)
+    fig = Figure(figsize=(width, height))
+    if title:
+        fig.text(0.1 / width, 1 - 0.08 / height, title, weight="bold", fontsize=10, va="top")
+    fig.text(0.1 / width, 1 - (0.1 + head) / height, "\n".join(lines), family="monospace", fontsize=9,
+             va="top", linespacing=1.2)
+    return fig
+
+
+def figures_png(figures, dpi=100):
+    """One PNG, base64-encoded, of matplotlib figures stacked top to bottom (white between).
+
+    Parameters
+    ----------
+    figures : sequence of matplotlib.figure.Figure
+        At least one.
+    dpi : float
+        Pixels per inch.
+
+    Returns
+    -------
+    str
+        The PNG's bytes in base64 (ASCII), as a notebook's ``image/png`` output holds them.
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> png = base64.b64decode(figures_png([Figure(figsize=(2, 1)), Figure(figsize=(3, 1))]))
+    >>> png[:8] == b"\\x89PNG\\r\\n\\x1a\\n"
+    True
+    """
+    from PIL import Image
+    images = [_png(fig, dpi) for fig in figures]
+    if len(images) > 1:
+        tiles = [Image.open(io.BytesIO(png)).convert("RGB") for png in images]
+        sheet = Image.new("RGB", (max(t.width for t in tiles), sum(t.height for t in tiles)), "white")
+        top = 0
+        for tile in tiles:
+            sheet.paste(tile, (0, top))
+            top += tile.height
+        buffer = io.BytesIO()
+        sheet.save(buffer, format="png")
+        images = [buffer.getvalue()]
+    return base64.b64encode(images[0]).decode("ascii")
+
+
+def _png(fig, dpi=100):
+    """The PNG bytes of a figure, drawn once (its constrained layout already fits it: no tight box)."""
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=dpi)
+    return buffer.getvalue()
 
 
 def _in_kernel():

@@ -1,0 +1,260 @@
+"""Panels a reader can see and read: the static image and text of a panel's display (item 5 of
+the course issue), fixed axis limits and colour scales across redraws, the 7 → 9 peaks.
+"""
+
+import base64
+import io
+import os
+import subprocess
+import sys
+
+import nbformat
+import numpy as np
+import pytest
+from matplotlib.figure import Figure
+from nbconvert import HTMLExporter
+from PIL import Image
+
+from ledlib.cases import paper_case, torque_stats
+from ledlib.ui import case_panels, inertia_panels, kinematics_panels
+from ledlib.ui.panel import Panel, figures_png, slider, text_figure
+
+WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
+
+
+def _image(bundle):
+    return Image.open(io.BytesIO(base64.b64decode(bundle["image/png"])))
+
+
+# -- 1. the mime bundle ----------------------------------------------------------------------
+def test_bundle_holds_the_widget_view_the_current_figure_and_a_short_text():
+    panel = kinematics_panels.joint_angles_panel(q_deg=(0, 90, 0, 0))
+    bundle = panel._repr_mimebundle_()
+    assert set(bundle) == {WIDGET_VIEW, "image/png", "text/plain"}
+    assert bundle[WIDGET_VIEW]["model_id"] == panel.model_id  # the live view is ipywidgets' own
+    assert bundle["text/plain"] == "joint angles\ntool at x = 0.000 m, y = 0.000 m, z = 1.300 m"
+    assert "children=" not in bundle["text/plain"]
+    image = _image(bundle)
+    figure_alone = Image.open(io.BytesIO(base64.b64decode(figures_png(panel.figures))))
+    width, height = panel.figures[0].get_size_inches() * 100  # the figure at 100 dpi
+    assert image.format == "PNG" and figure_alone.size == (round(width), round(height))
+    assert image.width == figure_alone.width and image.height > figure_alone.height  # the text on top
+    bottom = np.asarray(image.convert("RGB"))[-figure_alone.height:]
+    alone = np.asarray(figure_alone.convert("RGB"))
+    assert np.abs(bottom.astype(int) - alone).max() <= 2  # the panel's own figure (anti-aliasing may differ by 1)
+    assert (bottom != 255).any()
+
+
+def test_bundle_image_follows_the_sliders():
+    panel = kinematics_panels.joint_angles_panel(q_deg=(0, 90, 0, 0))
+    before = np.asarray(_image(panel._repr_mimebundle_()).convert("L"))
+    panel.controls["q2"].value = 0.0
+    after_bundle = panel._repr_mimebundle_()
+    after = np.asarray(_image(after_bundle).convert("L"))
+    assert before.shape == after.shape and np.abs(before.astype(int) - after).sum() > 0
+    assert "x = 0.900 m" in after_bundle["text/plain"]
+
+
+def test_bundle_image_is_the_text_over_the_figure_drawn():
+    fig = Figure(figsize=(2, 1))
+    fig.patch.set_facecolor("red")
+    panel = Panel({"x": slider("x", 1.0, 0.0, 2.0, 0.1)}, lambda x: x, lambda r: (f"x = {r}", [fig]), title="demo")
+    pixels = np.asarray(_image(panel._repr_mimebundle_()).convert("RGB"))
+    header = text_figure("demo", "x = 1.0", 2.0)
+    top = round(header.get_figheight() * 100)
+    assert pixels.shape == (top + 100, 200, 3) and (pixels[top:] == [255, 0, 0]).all()
+    text_pixels = pixels[:top]
+    assert (text_pixels == 255).all(axis=-1).mean() > 0.8 and (text_pixels < 100).all(axis=-1).any()  # dark ink
+
+
+def test_text_figure_wraps_long_lines_to_the_width():
+    fig = text_figure(None, "a " * 200 + "\nshort", 4.0)
+    lines = fig.texts[0].get_text().splitlines()
+    assert len(lines) > 4 and lines[-1] == "short" and max(map(len, lines)) <= 4.0 * 72 / (0.62 * 9)
+    assert len(fig.texts) == 1  # no title
+
+
+def test_several_figures_are_stacked_in_one_image():
+    png = figures_png([Figure(figsize=(2, 1)), Figure(figsize=(3, 0.5))])
+    assert Image.open(io.BytesIO(base64.b64decode(png))).size == (300, 150)
+
+
+def test_a_closed_panel_has_no_widget_view():
+    panel = kinematics_panels.joint_angles_panel()
+    panel.close()
+    assert panel._repr_mimebundle_ is None  # ipywidgets' own signal: IPython falls back to repr
+
+
+def _notebook_with(bundle, widget_state=None):
+    nb = nbformat.v4.new_notebook()
+    cell = nbformat.v4.new_code_cell("panel", execution_count=1)
+    cell.outputs = [nbformat.v4.new_output("execute_result", data=bundle, execution_count=1)]
+    nb.cells = [cell]
+    if widget_state is not None:
+        nb.metadata["widgets"] = {"application/vnd.jupyter.widget-state+json": widget_state}
+    return nb
+
+
+def test_nbconvert_html_shows_the_image_when_the_notebook_holds_no_widget_state():
+    bundle = inertia_panels.link_inertia_panel()._repr_mimebundle_()
+    html, _ = HTMLExporter().from_notebook_node(_notebook_with(bundle))
+    assert f'src="data:image/png;base64,{bundle["image/png"]}"' in html and "<img" in html
+    assert "children=" not in html
+
+
+def test_nbconvert_html_keeps_the_widget_when_the_notebook_holds_its_state():
+    panel = inertia_panels.link_inertia_panel()
+    bundle = panel._repr_mimebundle_()
+    state = {"version_major": 2, "version_minor": 0, "state": {panel.model_id: {"state": {}}}}
+    html, _ = HTMLExporter().from_notebook_node(_notebook_with(bundle, state))
+    assert f'<script type="{WIDGET_VIEW}">' in html and bundle["image/png"] not in html
+
+
+def test_an_executed_notebook_read_without_its_widget_state_converts_to_html_with_the_image(tmp_path):
+    nb = nbformat.v4.new_notebook()
+    nb.cells = [nbformat.v4.new_code_cell("from ledlib.ui.inertia_panels import link_inertia_panel\n"
+                                          "link_inertia_panel()")]
+    path = tmp_path / "tiny.ipynb"
+    nbformat.write(nb, path)
+    run = [sys.executable, "-m", "jupyter", "nbconvert"]
+    env = os.environ | {"MPLBACKEND": "Agg"}
+    subprocess.run([*run, "--to", "notebook", "--execute", "--inplace", str(path)], check=True, capture_output=True,
+                   env=env)
+    executed = nbformat.read(path, as_version=4)
+    (output,) = executed.cells[0].outputs
+    assert {WIDGET_VIEW, "image/png"} <= set(output.data) and "children=" not in output.data["text/plain"]
+    executed.metadata.pop("widgets")  # what a reader without the kernel's widget state has
+    nbformat.write(executed, path)
+    subprocess.run([*run, "--to", "html", str(path)], check=True, capture_output=True, env=env)
+    html = (tmp_path / "tiny.html").read_text()
+    assert f'src="data:image/png;base64,{output.data["image/png"]}"' in html
+
+
+# -- 2. fixed scales ------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def case_panel():
+    return case_panels.case_torque_panel("1")
+
+
+def _ylims(panel):
+    return [ax.get_ylim() for ax in panel.figures[0].axes]
+
+
+def test_case_panel_keeps_the_default_y_limits_when_the_curves_fit(case_panel):
+    default = _ylims(case_panel)
+    case_panel.controls["m4"].value = 1.4  # a lighter hand: every curve moves a little
+    try:
+        assert case_panel.result.error is None
+        assert _ylims(case_panel) == default
+        faint = [line for line in case_panel.figures[0].axes[1].get_lines() if line.get_label() == "default T"]
+        assert len(faint) == 1 and faint[0].get_alpha() < 1
+        base = case_panels.case_response("1", 8, 5, 3, 1.5, 0.4, 0.4, 0.35, 0.15)
+        np.testing.assert_allclose(faint[0].get_ydata(), base.T[:, 1], rtol=1e-3, atol=1e-3)
+    finally:
+        case_panel.controls["m4"].value = 1.5
+
+
+def test_case_panel_widens_only_where_a_curve_leaves_the_default_limits(case_panel):
+    default = _ylims(case_panel)
+    case_panel.controls["payload_kg"].value = 3.0
+    try:
+        r = case_panel.result
+        for k, ((lo, hi), (new_lo, new_hi)) in enumerate(zip(default, _ylims(case_panel), strict=True)):
+            parts = np.stack([r.T[:, k], r.inertial[:, k], r.h[:, k], r.C[:, k]])
+            assert new_lo <= parts.min() and new_hi >= parts.max()  # everything in view
+            assert new_lo == lo or parts.min() < lo  # a side moves only if a curve left it
+            assert new_hi == hi or parts.max() > hi
+        assert _ylims(case_panel)[1][1] > default[1][1]  # joint 2 carries the payload: its top widened
+    finally:
+        case_panel.controls["payload_kg"].value = 0.0
+    assert _ylims(case_panel) == default  # back at the defaults: the default figure again
+    assert all(line.get_label() != "default T" for line in case_panel.figures[0].axes[0].get_lines())
+
+
+def test_inertia_panel_colour_scale_is_fixed_over_the_sliders():
+    panel = inertia_panels.link_inertia_panel(mass=5.0, length=0.4)
+    clims = []
+    for mass in (0.1, 5.0, 20.0):
+        panel.controls["mass"].value = mass
+        (image,) = panel.figures[0].axes[0].get_images()
+        clims.append(image.get_clim())
+    assert clims == [(-20.0, 20.0)] * 3  # ±max |J_i| at m = 20 kg, l = 1.5 m (the corner J_44 = m)
+    bar = panel.figures[0].axes[-1]
+    assert len(panel.figures[0].axes) == 2 and "kg·m²" in bar.get_ylabel()
+
+
+def test_inertia_colour_limit_is_the_largest_entry_over_the_slider_box():
+    m, length = slider("m", 1.0, 0.5, 2.0, 0.1), slider("l", 1.0, 1.0, 6.0, 0.1)
+    assert inertia_panels.inertia_colour_limit(m, length) == pytest.approx(2.0 * 6.0**2 / 3)  # m l²/3 wins
+
+
+# -- 3. the 7 → 9 peaks -----------------------------------------------------------------------
+@pytest.mark.parametrize("case", ["1", "2"])
+def test_case_panel_text_gives_the_peaks_over_7_to_9(case):
+    panel = case_panels.case_torque_panel(case)
+    expected = torque_stats(paper_case(case, move_time_s=panel.values()["move_time_s"]), "case").peak_Nm
+    np.testing.assert_allclose(panel.result.case_stats.peak_Nm, expected)
+    line = panel.text.splitlines()[1]
+    assert line == ("over 7→9 (where the cases differ): peak |T| "
+                    + ", ".join(f"T{j} {p:.1f}" for j, p in enumerate(expected, 1)) + " N·m")
+
+
+def test_the_7_to_9_peaks_tell_the_cases_apart_where_the_route_peaks_do_not():
+    one, two = (case_panels.case_response(c, 8, 5, 3, 1.5, 0.4, 0.4, 0.35, 0.15) for c in "12")
+    np.testing.assert_allclose(one.stats.peak_Nm[:2], two.stats.peak_Nm[:2], atol=0.05)  # T1, T2 over the route
+    assert not np.allclose(one.case_stats.peak_Nm, two.case_stats.peak_Nm, atol=0.05)
+
+
+# -- 4. responsiveness ------------------------------------------------------------------------
+def _picture(fig):
+    """What a figure shows: limits, line data, span extents, via-point positions, per axis."""
+    return [(np.round(ax.get_xlim(), 9).tolist(), np.round(ax.get_ylim(), 9).tolist(),
+             [np.asarray(line.get_xydata()).round(9).tolist() for line in ax.get_lines()],
+             [(p.get_x(), p.get_width()) for p in ax.patches], [t.xy for t in ax.texts]) for ax in fig.axes]
+
+
+@pytest.mark.parametrize("control, value", [("move_time_s", 5.0), ("payload_kg", 3.0), ("m2", 4.0)])
+def test_case_panel_moves_its_artists_and_shows_what_a_new_figure_would(control, value):
+    panel = case_panels.case_torque_panel("2")
+    default = case_panels.case_response("2", **panel.values())
+    ylim = _ylims(panel)
+    panel.controls["payload_kg"].value = 0.5  # the first change draws the faint default curve: a new figure
+    fig = panel.figures[0]
+    panel.controls[control].value = value
+    assert panel.figures[0] is fig  # moved in place, not rebuilt
+    fresh = case_panels.render_response(panel.result, reference=default, ylim=ylim)[1][0]
+    assert _picture(fig) == _picture(fresh)
+
+
+def test_panel_coalesces_a_burst_of_changes_into_one_redisplay_in_a_kernel(tmp_path):
+    from nbclient import NotebookClient
+
+    nb = nbformat.v4.new_notebook()
+    nb.cells = [nbformat.v4.new_code_cell(source) for source in [
+        "from ledlib.ui.inertia_panels import link_inertia_panel\npanel = link_inertia_panel()\npanel",
+        "for m in [1.0, 2.0, 3.0, 4.0, 7.0]:\n    panel.controls['mass'].value = m\nshown = panel._shows",
+        "import asyncio\nawait asyncio.sleep(0.5)\nprint(shown, panel._shows)\nprint(panel.output.outputs[0]['text'])",
+    ]]
+    NotebookClient(nb, timeout=120, kernel_name="python3").execute()
+    text = nb.cells[2].outputs[0]["text"]
+    assert text.splitlines()[0] == "1 2"  # the defaults shown at once; five changes, one redisplay
+    assert "7.0000" in text.rstrip().splitlines()[-1]  # with the last values (J_44 = m = 7 kg)
+    (state,) = nb.metadata.widgets.values()
+    outputs = [m["state"]["outputs"] for m in state["state"].values() if m["model_name"] == "OutputModel"]
+    assert [o["output_type"] for o in outputs[0]] == ["stream", "display_data"]  # the saved widget holds the image
+    assert "image/png" in outputs[0][1]["data"]
+
+
+def test_inertia_panel_updates_its_figure_in_place_as_a_new_one_would_look():
+    panel = inertia_panels.link_inertia_panel(mass=5.0, length=0.4)
+    fig = panel.figures[0]
+    panel.controls["mass"].value = 17.5
+    panel.controls["length"].value = 1.2
+    assert panel.figures[0] is fig
+    fresh = inertia_panels.link_inertia_panel(mass=17.5, length=1.2).figures[0]
+    for ax, new in zip(fig.axes, fresh.axes, strict=True):
+        assert [(t.get_text(), t.get_color()) for t in ax.texts] == [(t.get_text(), t.get_color()) for t in new.texts]
+        for image, new_image in zip(ax.get_images(), new.get_images(), strict=True):
+            np.testing.assert_array_equal(image.get_array(), new_image.get_array())
+            assert image.get_clim() == new_image.get_clim()
+    assert any(t.get_color() == "white" for t in fig.axes[0].texts)  # J_44 = 17.5 kg > 0.6 · 20
