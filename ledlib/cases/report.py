@@ -18,7 +18,9 @@ def summary(table):
     >>> from ledlib.cases import build_case
     >>> print(summary(build_case("2")).splitlines()[0])
     case II (redundant, joint 2 locked 7->9): route 1-2-3-4-5-6-7-9, 714 samples, duration 7.13 s
-    >>> print(summary(build_case("2", move_time_s=0.5)).splitlines()[3])
+    >>> print(summary(build_case("2")).splitlines()[2])
+    peak |T| from 7 to 9 (N·m): T1 1.4, T2 35.6, T3 8.3, T4 0.9
+    >>> print(summary(build_case("2", move_time_s=0.5)).splitlines()[4])
     WARNING: peak tool speed 3.413 m/s at t = 3.96 s exceeds the workcell limit of 0.5 m/s
     """
     stats, where, tool = torque_stats(table), min_clearance(table), tool_peaks(table)
@@ -27,6 +29,10 @@ def summary(table):
              f"duration {stats.duration_s:.2f} s"]
     lines.append("peak |T| (N·m): " + ", ".join(
         f"T{j + 1} {stats.peak_Nm[j]:.1f} at {stats.peak_t_s[j]:.2f} s" for j in range(table.n)))
+    part = torque_stats(table, "case")  # where the cases differ: the whole-route peaks are shared
+    first, last = (table.route[int(np.argmin(np.abs(table.starts - t)))] for t in table.case_span)
+    lines.append(f"peak |T| from {first} to {last} (N·m): " + ", ".join(
+        f"T{j + 1} {part.peak_Nm[j]:.1f}" for j in range(table.n)))
     lines.append(f"tool: peak speed {tool.speed_m_s:.3f} m/s at {tool.speed_t_s:.2f} s, peak acceleration "
                  f"{tool.acceleration_m_s2:.3f} m/s² at {tool.acceleration_t_s:.2f} s (workcell limits "
                  f"{law.max_speed_m_s:g} m/s, {law.max_acceleration_m_s2:g} m/s², segments >= {law.min_segment_s:g} s)")
