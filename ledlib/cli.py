@@ -103,7 +103,7 @@ def run_case(args):
     0
     """
     from .cases import build_case, csv_columns, summary, write_csv
-    from .files import check_output_target
+    from .files import check_output_target, write_output
     from .model.robot_file import load_robot
     from .workcell import load_workcell
 
@@ -116,15 +116,7 @@ def run_case(args):
     notes = sys.stderr if to_stdout else sys.stdout  # with --csv -, standard output is the CSV alone
     print(summary(table), file=notes)
     if args.csv is not None:
-        if to_stdout:
-            write_csv(table, sys.stdout)
-            sys.stdout.flush()
-            out = "standard output"
-        else:
-            try:
-                out = write_csv(table, args.csv)
-            except OSError as err:
-                raise LedlibError(f"--csv {args.csv}: could not write it: {err.strerror or err}") from None
+        out = write_output(args.csv, lambda target: write_csv(table, target))
         print(f"wrote {len(table.t)} rows x {len(csv_columns(table.n))} columns to {out}", file=notes)
     return 0
 

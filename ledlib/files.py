@@ -10,6 +10,7 @@ import contextlib
 import errno
 import os
 import stat
+import sys
 import tempfile
 import tomllib
 from pathlib import Path
@@ -397,3 +398,40 @@ def check_output_target(value, option="--csv", inputs=(), stdout=True):
         raise LedlibError(f"{option} {value}: is the project's data file {target.relative_to(DATA_DIR.resolve())}; "
                           f"refusing to overwrite it")
     return target
+
+
+def write_output(value, write, option="--csv"):
+    """Write an output with ``write(target)`` to standard output (``"-"``) or to the path ``value``.
+
+    The one way the commands deliver a ``--csv``: ``write`` takes a text stream or a path (and
+    writes a path safely, e.g. through :func:`write_text_safely`). An ``OSError`` on the way is a
+    one-line :class:`LedlibError` naming the option. Check the target first with
+    :func:`check_output_target`, before the slow work.
+
+    Parameters
+    ----------
+    value : str
+        ``"-"`` or a path.
+    write : callable
+        ``write(stream_or_path)``; returns what it wrote to (for a path).
+    option : str
+
+    Returns
+    -------
+    str or pathlib.Path
+        ``"standard output"``, or what ``write`` returned.
+
+    Examples
+    --------
+    >>> write_output("-", lambda out: out.write("t_s\\n"))
+    t_s
+    'standard output'
+    """
+    if value == "-":
+        write(sys.stdout)
+        sys.stdout.flush()
+        return "standard output"
+    try:
+        return write(value)
+    except OSError as err:
+        raise LedlibError(f"{option} {value}: could not write it: {err.strerror or err}") from None

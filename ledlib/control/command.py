@@ -127,7 +127,7 @@ def run(args):
     ledlib.errors.LedlibError: --speed 9: must be from 0.1 to 5
     """
     from ..cases import CASE_TITLES, build_case
-    from ..files import check_input_file, check_output_target
+    from ..files import check_input_file, check_output_target, write_output
     from ..model.robot_file import load_robot
     from .controllers import make_controller
     from .drives import load_drives
@@ -157,14 +157,6 @@ def run(args):
              f"model masses {args.mismatch:+g} %")
     print("\n".join(summary_lines(title, stats, result)), file=notes)
     if args.csv is not None:
-        if to_stdout:
-            write_run_csv(result, sys.stdout)
-            sys.stdout.flush()
-            where = "standard output"
-        else:
-            try:
-                where = write_run_csv(result, args.csv)
-            except OSError as err:
-                raise LedlibError(f"--csv {args.csv}: could not write it: {err.strerror or err}") from None
+        where = write_output(args.csv, lambda target: write_run_csv(result, target))
         print(f"wrote {len(result.t_s)} rows to {where}", file=notes)
     return 0

@@ -118,7 +118,7 @@ def run(args, figures=None):
     Traceback (most recent call last):
     ledlib.errors.LedlibError: --payload -1.0: must be a number from 0 to 1000
     """
-    from ..files import check_input_file, check_output_target
+    from ..files import check_input_file, check_output_target, write_output
 
     payload = _number("--payload", args.payload, 0.0, 1000.0)
     safety = _number("--safety", args.safety, 1.0, 100.0)
@@ -131,7 +131,8 @@ def run(args, figures=None):
     if not trajectories:
         check_input_file("--workcell", args.workcell, "TOML")
     inputs = [("--robot", args.robot), ("--workcell", args.workcell)] + [("--trajectory", t) for t in trajectories]
-    csv_target = check_output_target(args.csv, "--csv", inputs) if args.csv is not None else None
+    if args.csv is not None:
+        check_output_target(args.csv, "--csv", inputs)
     if args.report is not None:
         check_output_target(args.report, "--report", inputs, stdout=False)
     from ..files import read_toml
@@ -165,12 +166,9 @@ def run(args, figures=None):
     result = size_arm(structure, cycles, catalog, rules, robot=robot)
     notes = sys.stderr if args.csv == "-" else sys.stdout
     print(report.summary(result), file=notes)
-    if args.csv == "-":
-        report.write_csv(result, sys.stdout)
-        sys.stdout.flush()
-    elif csv_target is not None:
-        report.write_csv(result, args.csv)
-        print(f"wrote {len(result.selections)} rows to {args.csv}", file=notes)
+    if args.csv is not None:
+        where = write_output(args.csv, lambda target: report.write_csv(result, target))
+        print(f"wrote {len(result.selections)} rows to {where}", file=notes)
     if args.report is not None:
         shown = {"robot": report.shown_path(robot_path), "duty cycles": ", ".join(c.name for c in cycles),
                  "workcell": report.shown_path(args.workcell) if not trajectories else "-",
