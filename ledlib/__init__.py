@@ -5,9 +5,10 @@ Newton–Euler check.
 The package is cut in layers; each imports only from the layers before it (a test checks):
 
 ==============  ================================================================================
-``errors``,     the one exception family; the one input validator; reading data files and
+``errors``,     the one exception family; the one input validator; reading data files;
 ``validate``,   writing outputs safely
-``files``
+``files``,
+``outputs``
 ``dynamics/``   DH transforms, the numeric chain, Lagrange–Euler trace formulas, Newton–Euler,
                 the pinocchio bridge: kernels on plain arrays, which never import the model
 ``model/``      ``Link``, ``Manipulator`` (immutable; their methods call the kernels), pseudo-

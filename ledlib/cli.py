@@ -89,7 +89,7 @@ def add_case_arguments(parser):
 def run_case(args):
     """Build the case, print its summary, write the CSV if asked; returns the exit status 0.
 
-    Every argument and file is checked first (:func:`ledlib.files.check_output_target`), then the case is
+    Every argument and file is checked first (:func:`ledlib.outputs.check_output_target`), then the case is
     built. With ``--csv -`` the CSV goes to standard output and the summary to standard error.
 
     Raises :class:`LedlibError` for a bad file or argument; :func:`main` turns it into a
@@ -103,8 +103,8 @@ def run_case(args):
     0
     """
     from .cases import build_case, csv_columns, summary, write_csv
-    from .files import check_output_target, write_output
     from .model.robot_file import load_robot
+    from .outputs import check_output_target, write_output
     from .workcell import load_workcell
 
     if args.csv is not None:

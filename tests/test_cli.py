@@ -20,15 +20,8 @@ import ledlib.cases
 from ledlib import bench, cli
 from ledlib.cases import CSV_COLUMNS
 from ledlib.errors import LedlibError
-from ledlib.files import (
-    MAX_INPUT_BYTES,
-    TEMP_PREFIX,
-    TEMP_SUFFIX,
-    check_output_path,
-    check_output_target,
-    resolve,
-    write_text_safely,
-)
+from ledlib.files import MAX_INPUT_BYTES, resolve
+from ledlib.outputs import TEMP_PREFIX, TEMP_SUFFIX, check_output_path, check_output_target, write_text_safely
 from ledlib.validate import available_memory_bytes
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -65,7 +65,7 @@ def csv_rows(table):
 def write_csv(table, path):
     """Write the case table as CSV without damaging what is at ``path``.
 
-    Through :func:`ledlib.files.write_text_safely`: a file is written atomically (a temp file in
+    Through :func:`ledlib.outputs.write_text_safely`: a file is written atomically (a temp file in
     the same folder, then ``os.replace``), so an error or an interrupt on the way leaves no new
     file at ``path`` (an old one stays as it was) and no temp file; a new file gets the mode a
     plain ``open()`` would give it (``0o666`` less the umask), not the temp file's 0600. A
@@ -78,7 +78,7 @@ def write_csv(table, path):
     ----------
     table : CaseTable
     path : str, pathlib.Path or text stream
-        A path is checked first (:func:`ledlib.files.check_output_path`: a directory or a
+        A path is checked first (:func:`ledlib.outputs.check_output_path`: a directory or a
         missing folder is a :class:`~ledlib.errors.LedlibError`).
 
     Returns
@@ -99,7 +99,7 @@ def write_csv(table, path):
     >>> len(write_csv(table, io.StringIO()).getvalue().splitlines()) == len(table.t) + 1
     True
     """
-    from ..files import write_text_safely
+    from ..outputs import write_text_safely
 
     rows = csv_rows(table)
     formats = ["%.12g"] * (rows.shape[1] - 1) + ["%d"]

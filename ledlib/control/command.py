@@ -127,8 +127,9 @@ def run(args):
     ledlib.errors.LedlibError: --speed 9: must be from 0.1 to 5
     """
     from ..cases import CASE_TITLES, build_case
-    from ..files import check_input_file, check_output_target, write_output
+    from ..files import check_input_file
     from ..model.robot_file import load_robot
+    from ..outputs import check_output_target, write_output
     from .controllers import make_controller
     from .drives import load_drives
     from .model import mismatched_model

@@ -155,7 +155,7 @@ def csv_columns(n):
 def write_run_csv(run, path, scenario=0):
     """Write one scenario's time series as CSV: t (s), q and q_ref (rad), joint torques T = N η τ_m (N·m).
 
-    A file is written atomically through :func:`ledlib.files.write_text_safely` (an error or an
+    A file is written atomically through :func:`ledlib.outputs.write_text_safely` (an error or an
     interrupt leaves an old file as it was and no temp file); a text stream is written to as it
     is.
 
@@ -182,7 +182,7 @@ def write_run_csv(run, path, scenario=0):
     >>> lines[0], len(lines)
     ('t_s,q1,q2,q3,q4,q_ref1,q_ref2,q_ref3,q_ref4,T1,T2,T3,T4', 102)
     """
-    from ..files import write_text_safely
+    from ..outputs import write_text_safely
 
     if not isinstance(scenario, int | np.integer) or not 0 <= scenario < run.S:
         raise LedlibError(f"write_run_csv: scenario {scenario!r} is out of range 0..{run.S - 1}")

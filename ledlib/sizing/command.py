@@ -118,7 +118,8 @@ def run(args, figures=None):
     Traceback (most recent call last):
     ledlib.errors.LedlibError: --payload -1.0: must be a number from 0 to 1000
     """
-    from ..files import check_input_file, check_output_target, write_output
+    from ..files import check_input_file
+    from ..outputs import check_output_target, write_output
 
     payload = _number("--payload", args.payload, 0.0, 1000.0)
     safety = _number("--safety", args.safety, 1.0, 100.0)

@@ -138,7 +138,7 @@ def summary(result):
 
 
 def write_csv(result, path):
-    """Write :func:`selection_table` as CSV (atomically, :func:`ledlib.files.write_text_safely`);
+    """Write :func:`selection_table` as CSV (atomically, :func:`ledlib.outputs.write_text_safely`);
     ``path`` may be a text stream. Returns ``path``.
 
     >>> import io
@@ -148,7 +148,7 @@ def write_csv(result, path):
     >>> text.splitlines()[0].split(",")[:3], len(text.splitlines())
     (['joint', 'peak_torque_Nm', 'rms_torque_Nm'], 5)
     """
-    from ..files import write_text_safely
+    from ..outputs import write_text_safely
 
     table = selection_table(result)
 
@@ -247,7 +247,7 @@ def write_report(result, path, figures=(), inputs=None):
     >>> write_report(size_arm(s, case_trajectories(s.robot), load_catalog()), out).read_text()[:15]
     '<!DOCTYPE html>'
     """
-    from ..files import write_text_safely
+    from ..outputs import write_text_safely
 
     page = report_html(result, figures, inputs)
     return write_text_safely(path, lambda handle: handle.write(page))
