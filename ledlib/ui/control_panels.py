@@ -13,11 +13,13 @@ Three parts (STYLE.md point 7):
 """
 
 import functools
+from dataclasses import dataclass
 
 import ipywidgets
 from matplotlib.figure import Figure
 
 from ..cases import CASE_TITLES, build_case
+from ..cases.metrics import FieldsByKey
 from ..control import ALL_STRATEGIES, case_reference, load_drives, make_controller, mismatched_model, simulate
 from ..control.results import tracking_stats
 from ..errors import LedlibError
@@ -30,6 +32,35 @@ from .panel import Panel, slider
 def _setup(case):
     robot = load_robot("data/robots/paper_arm.toml")
     return robot, load_drives(), build_case(case, robot)
+
+
+@dataclass(frozen=True, eq=False)
+class ControlResponse(FieldsByKey):
+    """What :func:`control_response` computes for the panel: one closed-loop run, or why not.
+
+    ``response.stats`` reads ``response.stats`` (for code written against the dict results).
+
+    Attributes
+    ----------
+    error : str or None
+        None, or the message (e.g. gains too high for the step); then the arrays are None.
+    title : str
+    t : numpy.ndarray, (K + 1,)
+        s.
+    error_mrad, torque_Nm : numpy.ndarray, (K + 1, n)
+        Tracking error q_ref − q, mrad, and joint-side torque N η τ_m, N·m.
+    limit_Nm : numpy.ndarray, (n,)
+        Joint-side torque limits, N·m.
+    stats : ledlib.control.results.TrackingStats
+    """
+
+    error: str | None
+    title: str
+    t: object = None
+    error_mrad: object = None
+    torque_Nm: object = None  # noqa: N815 (the unit's symbol)
+    limit_Nm: object = None  # noqa: N815 (the unit's symbol)
+    stats: object = None
 
 
 def control_response(case, strategy, speed, omega_rad_s, mismatch_pct):
@@ -49,17 +80,14 @@ def control_response(case, strategy, speed, omega_rad_s, mismatch_pct):
 
     Returns
     -------
-    dict
-        ``"error"``: None or the message; otherwise also ``"t"`` (K + 1,) s, ``"error_mrad"``,
-        ``"torque_Nm"``, ``"limit_Nm"`` (joint-side torque limits), ``"stats"``
-        (:class:`~ledlib.control.results.TrackingStats`), ``"title"``.
+    ControlResponse
 
     Examples
     --------
     >>> r = control_response("1", "pd-gravity", 1.0, 20.0, 0.0)
-    >>> r["error"] is None, r["error_mrad"].shape[1]
+    >>> r.error is None, r.error_mrad.shape[1]
     (True, 4)
-    >>> print(control_response("1", "pd", 1.0, 90.0, 0.0)["error"][:42])
+    >>> print(control_response("1", "pd", 1.0, 90.0, 0.0).error[:42])
     simulate: step dt_s = 0.005 s is too large
     >>> control_response("3", "pd", 1.0, 20.0, 0.0)
     Traceback (most recent call last):
@@ -77,10 +105,10 @@ def control_response(case, strategy, speed, omega_rad_s, mismatch_pct):
         controller = make_controller(strategy, robot, drives, model, omega_rad_s, poses=table.q)
         run = simulate(robot, drives, [controller], case_reference(table, speed, part="case"), labels=[strategy])
     except LedlibError as err:
-        return {"error": str(err), "title": title}
-    return {"error": None, "title": title, "t": run.t_s, "error_mrad": 1e3 * run.error_rad[:, 0],
-            "torque_Nm": run.joint_torque_Nm[:, 0], "limit_Nm": drives.joint_torque_limit_Nm,
-            "stats": tracking_stats(run)[0]}
+        return ControlResponse(error=str(err), title=title)
+    return ControlResponse(error=None, title=title, t=run.t_s, error_mrad=1e3 * run.error_rad[:, 0],
+                           torque_Nm=run.joint_torque_Nm[:, 0], limit_Nm=drives.joint_torque_limit_Nm,
+                           stats=tracking_stats(run)[0])
 
 
 def render_control(response):
@@ -94,23 +122,23 @@ def render_control(response):
 
     Examples
     --------
-    >>> render_control({"error": "gains too high", "title": "case I"})
+    >>> render_control(ControlResponse(error="gains too high", title="case I"))
     ('case I: gains too high', [])
     """
-    if response["error"]:
-        return f"{response['title']}: {response['error']}", []
-    stats = response["stats"]
-    text = (f"{response['title']}\npeak error (mrad): "
+    if response.error:
+        return f"{response.title}: {response.error}", []
+    stats = response.stats
+    text = (f"{response.title}\npeak error (mrad): "
             + ", ".join(f"q{j + 1} {1e3 * e:.2f}" for j, e in enumerate(stats.peak_error_rad))
             + "\npeak |T| (N·m): " + ", ".join(f"T{j + 1} {p:.1f}" for j, p in enumerate(stats.peak_joint_torque_Nm))
             + "; at the torque limit: "
             + ", ".join(f"{100 * f:.0f} %" for f in stats.saturated_fraction) + " of the time")
     fig = Figure(figsize=(13, 5), layout="constrained")
     axes = fig.subplots(2, 4, sharex=True)
-    plot_joint_series(axes[0], response["t"], {"error q_ref − q": response["error_mrad"]}, "error (mrad)")
-    plot_joint_series(axes[1], response["t"], {"joint torque N η τ_m": response["torque_Nm"]}, "torque (N·m)",
+    plot_joint_series(axes[0], response.t, {"error q_ref − q": response.error_mrad}, "error (mrad)")
+    plot_joint_series(axes[1], response.t, {"joint torque N η τ_m": response.torque_Nm}, "torque (N·m)",
                       titles=[""] * len(axes[1]))
-    for ax, limit in zip(axes[1], response["limit_Nm"], strict=True):
+    for ax, limit in zip(axes[1], response.limit_Nm, strict=True):
         ax.axhline(limit, color="r", lw=0.8, ls="--")
         ax.axhline(-limit, color="r", lw=0.8, ls="--")
     return text, [fig]
@@ -128,10 +156,10 @@ def control_panel(case="1", strategy="computed-torque-diagonal"):
     --------
     >>> import numpy as np
     >>> panel = control_panel()
-    >>> panel.result["error"] is None, sorted(panel.controls)
+    >>> panel.result.error is None, sorted(panel.controls)
     (True, ['case', 'mismatch_pct', 'omega_rad_s', 'speed', 'strategy'])
     >>> panel.controls["strategy"].value = "computed-torque"
-    >>> bool(np.abs(panel.result["error_mrad"]).max() < 0.01)
+    >>> bool(np.abs(panel.result.error_mrad).max() < 0.01)
     True
     """
     controls = {

@@ -9,11 +9,13 @@ with the given values, or returns the error text when the arm cannot reach the r
 """
 
 import functools
+from dataclasses import dataclass
 
 import ipywidgets
 from matplotlib.figure import Figure
 
 from ..cases import build_case
+from ..cases.metrics import FieldsByKey
 from ..errors import LedlibError
 from ..sizing.arm import size_arm
 from ..sizing.catalog import load_catalog, load_materials
@@ -31,6 +33,26 @@ def _inputs():
     structure = load_structure()
     tables = {case: build_case(case, structure.robot) for case in ("1", "2")}
     return structure, load_catalog(), {case: t.case_span[1] - t.case_span[0] for case, t in tables.items()}
+
+
+@dataclass(frozen=True, eq=False)
+class SizingResponse(FieldsByKey):
+    """What :func:`sizing_response` computes for the panel: a selection, or why not.
+
+    ``response.table`` reads ``response.table`` (for code written against the dict results).
+
+    Attributes
+    ----------
+    error : str or None
+        None, or the message when the route cannot be built; then the others are None.
+    result : ledlib.sizing.arm.SizingResult
+    table : pandas.DataFrame
+        The selection table, one row per joint (units in the column names).
+    """
+
+    error: str | None
+    result: object = None
+    table: object = None
 
 
 def sizing_response(material, l2, l3, payload_kg=0.0, move_time_factor=1.0, safety=1.5):
@@ -52,17 +74,14 @@ def sizing_response(material, l2, l3, payload_kg=0.0, move_time_factor=1.0, safe
 
     Returns
     -------
-    dict
-        ``"error"``: None, or the message when the route cannot be built; else also
-        ``"result"`` (:class:`~ledlib.sizing.arm.SizingResult`) and ``"table"`` (the selection
-        table, pandas).
+    SizingResponse
 
     Examples
     --------
     >>> r = sizing_response("aluminium_6061", 0.40, 0.35)
-    >>> r["error"] is None, r["table"]["gear"].tolist()[1]
+    >>> r.error is None, r.table["gear"].tolist()[1]
     (True, 'CSG-20-160-2UH')
-    >>> "too far" in sizing_response("steel", 0.20, 0.20)["error"]
+    >>> "too far" in sizing_response("steel", 0.20, 0.20).error
     True
     """
     structure, catalog, spans = _inputs()
@@ -74,8 +93,8 @@ def sizing_response(material, l2, l3, payload_kg=0.0, move_time_factor=1.0, safe
                                                   move_time_factor * span)) for case, span in spans.items()]
         result = size_arm(arm, cycles, catalog, Rules(torque_safety=safety))
     except LedlibError as err:
-        return {"error": str(err)}
-    return {"error": None, "result": result, "table": selection_table(result)}
+        return SizingResponse(error=str(err))
+    return SizingResponse(error=None, result=result, table=selection_table(result))
 
 
 def report_figures(result):
@@ -87,7 +106,7 @@ def report_figures(result):
 
     Examples
     --------
-    >>> r = sizing_response("aluminium_6061", 0.40, 0.35)["result"]
+    >>> r = sizing_response("aluminium_6061", 0.40, 0.35).result
     >>> [caption.split(":")[0] for caption, _ in report_figures(r)]
     ['Operating points', 'Gear load', 'Margins', 'Mass loop']
     """
@@ -115,13 +134,13 @@ def render_sizing(response):
 
     Examples
     --------
-    >>> render_sizing({"error": "point 7 is out of reach"})
+    >>> render_sizing(SizingResponse(error="point 7 is out of reach"))
     ('cannot size: point 7 is out of reach', [])
     """
-    if response["error"]:
-        return f"cannot size: {response['error']}", []
-    result = response["result"]
-    table = response["table"][["joint", "peak_torque_Nm", "rms_torque_Nm", "gear", "motor", "drive_mass_kg",
+    if response.error:
+        return f"cannot size: {response.error}", []
+    result = response.result
+    table = response.table[["joint", "peak_torque_Nm", "rms_torque_Nm", "gear", "motor", "drive_mass_kg",
                                "tightest_margin", "tightest_check"]]
     text = result.status + "\n" + table.to_string(index=False, float_format=lambda x: f"{x:.3g}")
     text += "".join(f"\njoint {s.joint}: {s.reason}" for s in result.selections if not s.feasible)
@@ -140,10 +159,10 @@ def sizing_panel(material="aluminium_6061", safety=1.5):
     Examples
     --------
     >>> panel = sizing_panel()
-    >>> panel.result["error"] is None, sorted(panel.controls)
+    >>> panel.result.error is None, sorted(panel.controls)
     (True, ['l2', 'l3', 'material', 'move_time_factor', 'payload_kg', 'safety'])
     >>> panel.controls["material"].value = "steel"
-    >>> panel.result["table"]["gear"].tolist()[1]
+    >>> panel.result.table["gear"].tolist()[1]
     'CSG-25-160-2UH'
     """
     structure = _inputs()[0]
