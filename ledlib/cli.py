@@ -117,7 +117,8 @@ def run_case(args):
     print(summary(table), file=notes)
     if args.csv is not None:
         out = write_output(args.csv, lambda target: write_csv(table, target))
-        print(f"wrote {len(table.t)} rows x {len(csv_columns(table.n))} columns to {out}", file=notes)
+        columns = csv_columns(table.n, table.held_joints)
+        print(f"wrote {len(table.t)} rows x {len(columns)} columns to {out}", file=notes)
     return 0
 
 

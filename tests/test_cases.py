@@ -37,7 +37,8 @@ def tables():
 def test_csv_columns_exactly(csvs):
     expected = (["t_s", "q1", "q2", "q3", "q4", "qd1", "qd2", "qd3", "qd4", "qdd1", "qdd2", "qdd3", "qdd4",
                  "T1", "T2", "T3", "T4"] + [f"D{i}{j}" for i in range(1, 5) for j in range(1, 5)]
-                + ["h1", "h2", "h3", "h4", "C1", "C2", "C3", "C4", "clearance_m", "joint2_locked"])
+                + ["h1", "h2", "h3", "h4", "C1", "C2", "C3", "C4", "clearance_m", "joint2_locked"]
+                + ["q5", "q6", "T5", "T6"])  # the frozen joints: their angles and the torques they hold
     for header, _ in csvs.values():
         assert header == expected == CSV_COLUMNS
 
@@ -198,7 +199,7 @@ def test_csv_path_is_a_directory(tmp_path, capsys):
 
 
 def test_robot_of_another_structure_is_a_one_line_error(tmp_path, capsys):
-    text = resolve("data/robots/paper_arm.toml").read_text().replace("alpha_deg = 90.0", "alpha_deg = 0.0")
+    text = resolve("data/robots/paper_arm.toml").read_text().replace("alpha_deg = 90.0", "alpha_deg = 0.0", 1)
     robot = tmp_path / "flat.toml"
     robot.write_text(text)
     assert main(["case", "1", "--robot", str(robot)]) == 2

@@ -346,7 +346,8 @@ def test_absurd_workcell_timing_on_the_command_line(tmp_path, capsys):
 def test_csv_columns_follow_the_number_of_joints():
     from ledlib.cases.table import csv_columns
 
-    assert csv_columns(4) == CSV_COLUMNS and len(CSV_COLUMNS) == 43
+    assert csv_columns(4, (5, 6)) == CSV_COLUMNS and len(CSV_COLUMNS) == 43 + 4
+    assert csv_columns(4) == CSV_COLUMNS[:43]
     assert csv_columns(3) == (["t_s", "q1", "q2", "q3", "qd1", "qd2", "qd3", "qdd1", "qdd2", "qdd3", "T1", "T2", "T3"]
                               + [f"D{i}{j}" for i in (1, 2, 3) for j in (1, 2, 3)]
                               + ["h1", "h2", "h3", "C1", "C2", "C3", "clearance_m", "joint2_locked"])
@@ -363,7 +364,7 @@ def test_rows_stats_and_summary_of_a_three_joint_table(tables, monkeypatch):
     rows = csv_rows(three)
     from ledlib.cases.table import csv_columns
 
-    assert rows.shape == (len(four.t), len(csv_columns(3)))
+    assert rows.shape == (len(four.t), len(csv_columns(3, (5, 6))))
     np.testing.assert_array_equal(rows[:, csv_columns(3).index("D33")], four.D[:, 2, 2])
     assert torque_stats(three).peak_Nm.shape == (3,)
     where = min_clearance(four)  # the clearance needs the whole arm's geometry

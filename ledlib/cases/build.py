@@ -253,11 +253,15 @@ def build_case(case, robot=None, workcell=None, move_time_s=None):
     C = robot.gravity_terms(q)
     T = np.einsum("nij,nj->ni", D, qdd) + h + C
     link_clearance = clearance(robot.fkine(q), workcell.link_radii_m, workcell.obstacle)
+    held = robot.locked_joints
+    q_held = np.array([float(at) for _, at in robot.locked_from.held]) if held else np.zeros(0)
+    T_held = robot.held_torques(q, qd, qdd) if held else np.zeros((len(q), 0))
     return CaseTable(case=case, t=path.t, p=path.x, pd=path.xd, pdd=path.xdd, q=q, qd=qd, qdd=qdd, T=T, D=D, h=h, C=C,
                      link_clearance=link_clearance, locked=locked, segment=path.segment, route=names,
                      starts=path.starts, points=dict(workcell.points),
                      case_span=(float(path.starts[first]), float(path.starts[last + 1])),
-                     time_law=workcell.time_law, s=path.s, geometry=geometry)
+                     time_law=workcell.time_law, s=path.s, geometry=geometry, held_joints=held, q_held=q_held,
+                     T_held=T_held)
 
 
 def paper_case(case, masses=None, lengths=None, payload=0.0, move_time_s=None, workcell=None):

@@ -103,12 +103,7 @@ def torque_stats(table, span=None):
     >>> stats.peak_Nm.shape, bool(stats.energy_J[1] > 0)
     ((4,), True)
     """
-    if span is None:
-        keep = slice(None)
-    else:
-        start, end = table.case_span if span == "case" else span
-        tol = 0.25 * (table.t[1] - table.t[0])
-        keep = (table.t >= start - tol) & (table.t <= end + tol)
+    keep = slice(None) if span is None else table.span_rows(span)
     t, T, qd = table.t[keep], table.T[keep], table.qd[keep]
     if len(t) < 2:
         raise LedlibError(f"torque_stats: span {span!r} holds fewer than two samples")

@@ -37,6 +37,12 @@ def summary(table):
                  f"{tool.acceleration_m_s2:.3f} m/s² at {tool.acceleration_t_s:.2f} s (workcell limits "
                  f"{law.max_speed_m_s:g} m/s, {law.max_acceleration_m_s2:g} m/s², segments >= {law.min_segment_s:g} s)")
     lines += [f"WARNING: {text}" for text in tool.warnings]
+    if table.held_joints:
+        rows = table.span_rows()
+        held = [f"T{j} {np.abs(T).max():.3f} ({np.abs(T[rows]).max():.3f} from {first} to {last}) at q{j} = "
+                f"{np.degrees(at):.1f} deg" for j, T, at in zip(table.held_joints, table.T_held.T, table.q_held,
+                                                                strict=True)]
+        lines.append("frozen joints hold, peak |T| (N·m): " + "; ".join(held))
     verdict = "COLLISION" if where.clearance_m < 0 else "clear"
     lines.append(f"minimum clearance {where.clearance_m * 1000:.1f} mm ({verdict}) at t = {where.t_s:.2f} s, "
                  f"link {where.link}, segment {where.segment} ({describe_nearest(where)})")
@@ -49,16 +55,19 @@ def summary(table):
 
 
 def csv_rows(table):
-    """The CSV table as an (N, 6n + n² + 3) array in ``csv_columns(table.n)`` order (:data:`CSV_COLUMNS` for 4 joints).
+    """The CSV table as an (N, 6n + n² + 3 + 2k) array in ``csv_columns(table.n, table.held_joints)`` order.
+
+    :data:`CSV_COLUMNS` for the paper's arm: four moving joints, joints 5 and 6 frozen.
 
     >>> from ledlib.cases import build_case
     >>> from ledlib.cases.table import CSV_COLUMNS, csv_columns
-    >>> csv_rows(build_case("1")).shape[1] == len(csv_columns(4)) == len(CSV_COLUMNS)
+    >>> csv_rows(build_case("1")).shape[1] == len(csv_columns(4, (5, 6))) == len(CSV_COLUMNS)
     True
     """
     n = len(table.t)
     rows = np.column_stack([table.t, table.q, table.qd, table.qdd, table.T, table.D.reshape(n, table.n ** 2),
-                            table.h, table.C, table.clearance, table.locked.astype(float)])
+                            table.h, table.C, table.clearance, table.locked.astype(float),
+                            np.tile(table.q_held, (n, 1)), table.T_held])
     return rows + 0.0  # no "-0" in the file
 
 
@@ -71,8 +80,8 @@ def write_csv(table, path):
     plain ``open()`` would give it (``0o666`` less the umask), not the temp file's 0600. A
     symbolic link is followed (it stays a link), a character device or FIFO (``/dev/null``) is
     written straight through, and a text stream (``sys.stdout``) is written to as it is.
-    Columns: ``csv_columns(table.n)`` (:data:`CSV_COLUMNS` for the paper's four joints);
-    ``joint2_locked`` is 0 or 1.
+    Columns: ``csv_columns(table.n, table.held_joints)`` (:data:`CSV_COLUMNS` for the paper's
+    arm); ``joint2_locked`` is 0 or 1.
 
     Parameters
     ----------
@@ -102,10 +111,11 @@ def write_csv(table, path):
     from ..outputs import write_text_safely
 
     rows = csv_rows(table)
-    formats = ["%.12g"] * (rows.shape[1] - 1) + ["%d"]
+    columns = csv_columns(table.n, table.held_joints)
+    formats = ["%d" if name == "joint2_locked" else "%.12g" for name in columns]
 
     def save(handle):
-        np.savetxt(handle, rows, delimiter=",", header=",".join(csv_columns(table.n)), comments="", fmt=formats)
+        np.savetxt(handle, rows, delimiter=",", header=",".join(columns), comments="", fmt=formats)
 
     if hasattr(path, "write"):
         save(path)

@@ -1,7 +1,7 @@
 """The sampled case: :class:`CaseTable`, its columns and titles.
 """
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -15,36 +15,42 @@ CASE_TITLES = {"1": "case I (non-redundant, 7-P-9)", "2": "case II (redundant, j
                "direct": "direct 7->9 with all joints (collides)"}
 
 
-def csv_columns(n):
+def csv_columns(n, held=()):
     """The CSV columns of a case of an n-joint arm, in order (units in the README).
 
     ``t_s``; ``q1..qn``, ``qd1..``, ``qdd1..``, ``T1..``; ``D11..Dnn`` (row-major); ``h1..``,
-    ``C1..``; ``clearance_m``; ``joint2_locked``.
+    ``C1..``; ``clearance_m``; ``joint2_locked``; then for each frozen joint j of ``held``
+    the angle it is frozen at, ``qj``, and after them the torque it holds, ``Tj``.
 
     Parameters
     ----------
     n : int
-        Number of joints.
+        Number of moving joints.
+    held : sequence of int
+        The frozen joints' numbers (``robot.locked_joints``: 5 and 6 for the paper's arm).
 
     Returns
     -------
     list of str
-        ``6n + n² + 3`` names.
+        ``6n + n² + 3 + 2k`` names for k frozen joints.
 
     Examples
     --------
     >>> csv_columns(2)
     ['t_s', 'q1', 'q2', 'qd1', 'qd2', 'qdd1', 'qdd2', 'T1', 'T2', 'D11', 'D12', 'D21', 'D22', 'h1', 'h2', \
 'C1', 'C2', 'clearance_m', 'joint2_locked']
+    >>> csv_columns(4, (5, 6))[-6:]
+    ['clearance_m', 'joint2_locked', 'q5', 'q6', 'T5', 'T6']
     """
     joints = range(1, n + 1)
     return (["t_s"] + [f"{k}{i}" for k in ("q", "qd", "qdd", "T") for i in joints]
             + [f"D{i}{j}" for i in joints for j in joints]
-            + [f"{k}{i}" for k in ("h", "C") for i in joints] + ["clearance_m", "joint2_locked"])
+            + [f"{k}{i}" for k in ("h", "C") for i in joints] + ["clearance_m", "joint2_locked"]
+            + [f"q{j}" for j in held] + [f"T{j}" for j in held])
 
 
-#: The CSV columns for the paper's four-joint arm (43).
-CSV_COLUMNS = csv_columns(4)
+#: The CSV columns for the paper's four-joint arm with its frozen joints 5 and 6 (47).
+CSV_COLUMNS = csv_columns(4, (5, 6))
 
 
 @dataclass(frozen=True)
@@ -90,6 +96,12 @@ class CaseTable:
     geometry : ledlib.cases.build.RouteGeometry
         The arm's configuration and clearance as functions of (segment, s), for evaluating the
         route between samples.
+    held_joints : tuple of int
+        The robot's frozen joints (``robot.locked_joints``: 5 and 6 for the paper's arm).
+    q_held : (k,)
+        The angle each is frozen at, rad.
+    T_held : (N, k)
+        The torque each holds, N·m (``robot.held_torques``; joint 5's is the paper's Fig. 10).
 
     Examples
     --------
@@ -121,6 +133,9 @@ class CaseTable:
     time_law: TimeLaw
     s: np.ndarray
     geometry: object
+    held_joints: tuple = ()
+    q_held: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    T_held: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
 
     @property
     def n(self):
@@ -183,6 +198,20 @@ class CaseTable:
         -143.0
         """
         return tool_pitch(self.q)
+
+    def span_rows(self, span="case"):
+        """The samples of a span, (N,) bool: ``"case"`` (arrival at 7 to arrival at 9) or (start, end), s.
+
+        >>> from ledlib.cases import build_case
+        >>> table = build_case("1")
+        >>> rows = table.span_rows()
+        >>> span = round(float(table.t[rows][0]), 2), round(float(table.t[rows][-1]), 2)
+        >>> span, span == tuple(round(t, 2) for t in table.case_span)  # arrival at 7, at 9
+        ((3.71, 7.47), True)
+        """
+        start, end = self.case_span if span == "case" else span
+        tol = 0.25 * (self.t[1] - self.t[0])
+        return (self.t >= start - tol) & (self.t <= end + tol)
 
     def segment_name(self, k):
         """``"7->9"`` for segment k (0-based).

@@ -8,24 +8,20 @@ from 1 where a person reads them (``lock(2)``); array positions are 0-based: joi
 """
 
 import numpy as np
-import sympy as sp
 
 from ..dynamics import lagrange_euler, newton_euler
 from ..dynamics.chain import NumericChain
 from ..errors import LedlibError
 from ..validate import joint_arrays
 from . import inertia as _inertia
-from .link import Immutable, Link, _frozen_array, _scalar, _vector
+from .changes import ModelChanges, _is_whole
+from .link import Immutable, Link, _frozen_array, _vector
 
 #: Samples per call of a numeric kernel: small enough that its work arrays stay in cache.
 SAMPLE_BLOCK = 4096
 
 
-def _is_whole(value):
-    return isinstance(value, (int, np.integer)) and not isinstance(value, bool)
-
-
-class Manipulator(Immutable):
+class Manipulator(ModelChanges, Immutable):
     """An open-chain manipulator: links in order from the base, and gravity.
 
     Parameters
@@ -37,6 +33,10 @@ class Manipulator(Immutable):
     joint_numbers : sequence of int, optional
         The number a person uses for each moving joint; 1..n by default. :meth:`lock`
         keeps the original numbers (locking joint 2 of four leaves joints 1, 3, 4).
+    locked_from : LockRecord, optional
+        The model this one is with some joints locked (:mod:`ledlib.model.changes`); set by
+        :meth:`lock`, or by a lumped model's maker (:func:`ledlib.paper_arm`). Its
+        :meth:`held_torques` are the torques the locks hold.
 
     Notes
     -----
@@ -57,7 +57,7 @@ class Manipulator(Immutable):
     CHANGE = ("build a changed model with robot.replace_link(number, ...), robot.with_payload(...), "
               "robot.lock(...) or Manipulator(links, ...)")
 
-    def __init__(self, links, gravity=(0.0, 0.0, -9.81), joint_numbers=None):
+    def __init__(self, links, gravity=(0.0, 0.0, -9.81), joint_numbers=None, locked_from=None):
         if isinstance(links, (str, bytes, Link)) or not hasattr(links, "__iter__"):
             raise LedlibError(f"Manipulator: links must be a sequence of ledlib.Link, got {type(links).__name__}")
         links = tuple(links)
@@ -75,92 +75,9 @@ class Manipulator(Immutable):
                               f"one per moving joint")
         vars(self).update(links=links, gravity=gravity, n=n, joint_numbers=tuple(int(j) for j in numbers),
                           is_symbolic=any(link.is_symbolic for link in links) or _inertia.is_symbolic(gravity),
-                          _chain=None)
-
-    # -- model changes -------------------------------------------------------------------
-    def lock(self, joint, at):
-        """A new Manipulator with joint ``joint`` fixed at ``at``.
-
-        Parameters
-        ----------
-        joint : int
-            The joint's number as a person reads it, one of :attr:`joint_numbers` (1..n for a
-            robot nothing has been locked in; after ``lock(2)`` the joints are 1, 3, 4).
-        at : float or sympy expression
-            The joint value it is held at: rad (revolute) or m (prismatic).
-
-        Examples
-        --------
-        >>> from ledlib import paper_arm
-        >>> locked = paper_arm().lock(2, at=0.3)
-        >>> locked.n, locked.joint_numbers
-        (3, (1, 3, 4))
-        >>> locked.lock(3, at=0.0).joint_numbers
-        (1, 4)
-        """
-        if not _is_whole(joint) or joint not in self.joint_numbers:
-            what = "is out of range" if _is_whole(joint) else "is not a whole number"
-            raise LedlibError(f"lock: joint {joint!r} {what}: this robot's joints are "
-                              f"{', '.join(map(str, self.joint_numbers)) or 'none'}")
-        position = self.joint_numbers.index(joint)
-        at = _scalar(at, "lock", "at")
-        index = [i for i, link in enumerate(self.links) if link.moves][position]
-        link = self.links[index]
-        field = "theta" if link.joint == "revolute" else "d"
-        links = list(self.links)
-        links[index] = link.replace(joint="fixed", **{field: getattr(link, field) + at})
-        numbers = self.joint_numbers[:position] + self.joint_numbers[position + 1:]
-        return Manipulator(links, gravity=list(self.gravity), joint_numbers=numbers)
-
-    def with_payload(self, mass, com=(0.0, 0.0, 0.0)):
-        """A new Manipulator with a point mass added to the last link (never replacing it).
-
-        Parameters
-        ----------
-        mass : float
-            Payload, kg, ≥ 0.
-        com : sequence of 3
-            Where the payload sits, in the last frame, m.
-
-        Examples
-        --------
-        >>> from ledlib import paper_arm
-        >>> robot = paper_arm()
-        >>> robot.with_payload(2.0).links[-1].mass - robot.links[-1].mass
-        2.0
-        """
-        mass = _scalar(mass, "with_payload", "mass")
-        if not isinstance(mass, sp.Basic) and mass < 0:
-            raise LedlibError(f"with_payload: field 'mass': payload {mass} kg is negative")
-        com = _vector(com, "with_payload", "com", (3,))
-        last = self.links[-1]
-        if mass == 0 or last.mass + mass == 0:  # nothing to add (safe to share: the model is immutable)
-            return self
-        total_mass, new_com, inertia = _inertia.with_point_mass(last.mass, list(last.com), last.inertia, mass, com)
-        return self.replace_link(len(self.links), mass=total_mass, com=new_com, inertia=inertia)
-
-    def replace_link(self, number, **changes):
-        """A new Manipulator with link ``number`` (from 1, fixed links counted) changed by :meth:`Link.replace`.
-
-        Parameters
-        ----------
-        number : int
-            1..L.
-        **changes
-            Constructor arguments of :class:`Link` (``mass=`` kg, ``a=`` m, ...).
-
-        Examples
-        --------
-        >>> from ledlib import paper_arm
-        >>> robot = paper_arm()
-        >>> heavy = robot.replace_link(2, mass=50.0)
-        >>> heavy.links[1].mass, robot.links[1].mass
-        (50.0, 5.0)
-        """
-        self._check_link_number(number, "replace_link")
-        links = list(self.links)
-        links[number - 1] = links[number - 1].replace(**changes)
-        return Manipulator(links, gravity=list(self.gravity), joint_numbers=self.joint_numbers)
+                          locked_from=locked_from, _chain=None)
+        if locked_from is not None:
+            locked_from.check(self)
 
     # -- kinematics and inertia --------------------------------------------------------
     def chain(self):

@@ -19,6 +19,21 @@ A robot file holds a list of ``[[links]]``, each with its DH row and its mass mo
 ``explicit`` takes ``mass_kg, com_m`` (3) and ``inertia_kg_m2`` (3x3, about the centre of mass).
 An optional ``[sizing]`` table (sections, material, drives as bodies of their own) is read by
 :mod:`ledlib.sizing.structure`, not here: it does not change the model this module loads.
+
+An optional ``[frozen]`` table describes the arm beyond its last ``[[links]]`` entry as built,
+when that entry is a lump of links whose joints are frozen (the paper's arm: links 4, 5 and 6,
+joints 5 and 6 frozen)::
+
+    [frozen]
+    lumped_into_link = 4                  # the last [[links]] entry
+    [[frozen.links]]                      # the links it lumps, in order, as [[links]] entries
+    ...
+    frozen_deg = 0.0                      # on each frozen (revolute) joint: the angle it is held at
+
+:func:`load_robot` then returns the lumped model, which remembers the whole arm and the frozen
+angles (its ``held_torques`` are the torques the frozen joints hold), after checking that the
+lump and the whole arm frozen at those angles have the same dynamics; ``frozen=False`` returns
+the whole arm with every joint free.
 ``physical_check = false`` in a link is the explicit opt-out for published data that breaks
 physical consistency. Every error names the file, the link and the field.
 """
@@ -26,9 +41,12 @@ physical consistency. Every error names the file, the link and the field.
 import math
 import warnings
 
+import numpy as np
+
 from ..errors import LedlibError
 from ..files import read_toml
 from ..validate import file_number, file_numbers
+from .changes import LockRecord, _is_whole
 from .inertia import box_section, rod
 from .link import Link
 from .manipulator import Manipulator
@@ -106,8 +124,56 @@ def _link(entry, where):
     return link
 
 
-def robot_from_dict(doc, source="robot"):
+def _frozen_arm(table, links, gravity, source):
+    """The whole arm a ``[frozen]`` table describes, and ((joint number, angle rad), ...) it freezes."""
+    where = f"{source}: [frozen]"
+    if not isinstance(table, dict):
+        raise LedlibError(f"{where}: expected a table with lumped_into_link and [[frozen.links]]")
+    unknown = sorted(set(table) - {"lumped_into_link", "links"})
+    if unknown:
+        raise LedlibError(f"{where}: unknown field{'s' if len(unknown) > 1 else ''} {', '.join(map(repr, unknown))}")
+    lump = table.get("lumped_into_link")
+    if not _is_whole(lump) or lump != len(links):
+        raise LedlibError(f"{where}: field 'lumped_into_link': {lump!r} is not the last [[links]] entry, {len(links)}")
+    entries = table.get("links")
+    if not isinstance(entries, list) or not entries:
+        raise LedlibError(f"{where}: no [[frozen.links]] given")
+    whole, held = list(links[:lump - 1]), []
+    for k, entry in enumerate(entries, start=lump):
+        at = f"{where} link {k}"
+        entry = dict(entry) if isinstance(entry, dict) else entry
+        angle = entry.pop("frozen_deg", None) if isinstance(entry, dict) else None
+        whole.append(_link(entry, at))
+        if angle is not None:
+            angle = math.radians(file_number({"frozen_deg": angle}, "frozen_deg", at))
+            if whole[-1].joint != "revolute":
+                raise LedlibError(f"{at}: field 'frozen_deg' is for a revolute joint, this one is {whole[-1].joint}")
+            held.append((sum(link.moves for link in whole), angle))
+    if not held:
+        raise LedlibError(f"{where}: no link has frozen_deg: nothing is frozen")
+    return Manipulator(whole, gravity=gravity), tuple(held)
+
+
+def _check_lump(lumped, whole, held, source):
+    """Raise unless ``lumped`` has the dynamics of ``whole`` with joints ``held`` at their angles."""
+    frozen = whole
+    for joint, angle in held:
+        frozen = frozen.lock(joint, angle)
+    q = 0.7 * np.sin(np.arange(1, 3 * lumped.n + 1).reshape(3, lumped.n))  # three general poses, rad
+    pairs = [("the tool point", lumped.fkine(q)[:, -1, :3, 3], frozen.fkine(q)[:, -1, :3, 3]),
+             ("D(q)", lumped.inertia_matrix(q), frozen.inertia_matrix(q)),
+             ("C(q)", lumped.gravity_terms(q), frozen.gravity_terms(q))]
+    for what, mine, theirs in pairs:
+        error = np.abs(mine - theirs).max() / max(np.abs(theirs).max(), 1e-300)
+        if not error <= 1e-9:
+            raise LedlibError(f"{source}: [frozen]: the last [[links]] entry is not the lump of [[frozen.links]] "
+                              f"at their frozen angles: {what} differs by {error:.2g} of its size")
+
+
+def robot_from_dict(doc, source="robot", frozen=True):
     """Build a :class:`Manipulator` from a parsed robot document (see the module docstring).
+
+    ``frozen=False`` returns the whole arm of a ``[frozen]`` table, with every joint free.
 
     >>> robot_from_dict({"links": []}, source="empty.toml")
     Traceback (most recent call last):
@@ -116,7 +182,7 @@ def robot_from_dict(doc, source="robot"):
     """
     # [sizing] describes structure and drives apart (ledlib.sizing.structure reads and checks it);
     # the dynamics model here is the [[links]] alone
-    unknown = sorted(set(doc) - {"name", "description", "gravity_m_s2", "links", "notes", "sizing"})
+    unknown = sorted(set(doc) - {"name", "description", "gravity_m_s2", "links", "notes", "sizing", "frozen"})
     if unknown:
         raise LedlibError(f"{source}: unknown top-level field{'s' if len(unknown) > 1 else ''} "
                           f"{', '.join(map(repr, unknown))}")
@@ -130,10 +196,17 @@ def robot_from_dict(doc, source="robot"):
     if not isinstance(gravity, list) or len(gravity) != 3:
         raise LedlibError(f"{source}: field 'gravity_m_s2': expected 3 numbers, got {gravity!r}")
     gravity = [file_number({"gravity_m_s2": g}, "gravity_m_s2", source) for g in gravity]
-    return Manipulator(links, gravity=gravity)
+    lumped = Manipulator(links, gravity=gravity)
+    if "frozen" not in doc:
+        return lumped
+    whole, held = _frozen_arm(doc["frozen"], links, gravity, source)
+    if not frozen:
+        return whole
+    _check_lump(lumped, whole, held, source)
+    return Manipulator(links, gravity=gravity, locked_from=LockRecord(whole, held))
 
 
-def load_robot(path):
+def load_robot(path, frozen=True):
     """Load a robot TOML file into a :class:`Manipulator`.
 
     Parameters
@@ -141,6 +214,9 @@ def load_robot(path):
     path : str or pathlib.Path
         The file; a relative path that does not exist from the working directory is looked
         up from the project root (so notebooks can use ``"data/robots/..."``).
+    frozen : bool
+        For a file with a ``[frozen]`` table: the lumped model (True) or the whole arm with
+        every joint free (False).
 
     Returns
     -------
@@ -151,6 +227,10 @@ def load_robot(path):
     >>> robot = load_robot("data/robots/paper_arm.toml")
     >>> robot.n, [round(link.mass, 2) for link in robot.links]
     (4, [8.0, 5.0, 3.0, 1.5])
+    >>> robot.locked_joints, load_robot("data/robots/paper_arm.toml", frozen=False).n
+    ((5, 6), 6)
     """
+    if not isinstance(frozen, bool):
+        raise LedlibError(f"load_robot: frozen {frozen!r} is not True or False")
     doc, path = read_toml(path)
-    return robot_from_dict(doc, source=str(path))
+    return robot_from_dict(doc, source=str(path), frozen=frozen)
