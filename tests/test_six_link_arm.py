@@ -107,7 +107,7 @@ def test_changes_keep_or_drop_the_record():
     assert heavier.locked_from.free.links[2].mass == 6.0
     lumped = paper_arm().replace_link(4, mass=3.0)  # a lump: the six-joint wrist cannot follow
     assert lumped.locked_joints == ()
-    with pytest.raises(LedlibError, match="no record of locked joints"):
+    with pytest.raises(LedlibError, match="has no record of locked joints"):
         lumped.held_torques(np.zeros(4), np.zeros(4), np.zeros(4))
 
 

@@ -186,6 +186,34 @@ class ModelChanges:
         """
         return tuple(j for j, _ in self.locked_from.held) if self.locked_from else ()
 
+    def free_states(self, q, qd, qdd):
+        """The free model's joint states for this model's: the locked joints at their values, at rest.
+
+        Parameters
+        ----------
+        q, qd, qdd : array_like, (n,) or (N, n), same shape
+            This model's joints: rad, rad/s, rad/s² (m, m/s, m/s² for prismatic joints).
+
+        Returns
+        -------
+        q, qd, qdd : numpy.ndarray, (n_free,) or (N, n_free)
+            In the order of ``locked_from.free.joint_numbers``.
+
+        Examples
+        --------
+        >>> from ledlib import paper_arm
+        >>> q, qd, qdd = paper_arm().free_states([0.1, 0.2, 0.3, 0.4], [1, 1, 1, 1], [2, 2, 2, 2])
+        >>> q.tolist(), qd.tolist()
+        ([0.1, 0.2, 0.3, 0.4, 0.0, 0.0], [1.0, 1.0, 1.0, 1.0, 0.0, 0.0])
+        """
+        if self.locked_from is None:
+            raise LedlibError(f"{self!r} has no record of locked joints (lock a joint with robot.lock(joint, at); "
+                              f"replace_link on a lumped model drops the record)")
+        arrays, single = joint_arrays((q, qd, qdd), ("q", "qd", "qdd"), self.n,
+                                      columns=[f"joint {j}" for j in self.joint_numbers])
+        states = self.locked_from.free_state(self, *arrays)
+        return tuple(x[0] for x in states) if single else tuple(states)
+
     def held_torques(self, q, qd, qdd):
         """The torque each locked joint holds: the free model's inverse dynamics, locks at rest.
 
@@ -216,13 +244,7 @@ class ModelChanges:
         >>> float(robot.held_torques(np.zeros(4), np.zeros(4), [1.0, 0, 0, 0])[0].round(5))
         -0.04333
         """
-        if self.locked_from is None:
-            raise LedlibError(f"held_torques: {self!r} has no record of locked joints (lock a joint with "
-                              f"robot.lock(joint, at); replace_link on a lumped model drops the record)")
-        arrays, single = joint_arrays((q, qd, qdd), ("q", "qd", "qdd"), self.n,
-                                      columns=[f"joint {j}" for j in self.joint_numbers])
+        states = self.free_states(q, qd, qdd)
         free = self.locked_from.free
-        tau = free.inverse_dynamics(*self.locked_from.free_state(self, *arrays), method="newton-euler")
-        columns = [free.joint_numbers.index(j) for j in self.locked_joints]
-        result = tau[:, columns]
-        return result[0] if single else result
+        tau = free.inverse_dynamics(*states, method="newton-euler")
+        return tau[..., [free.joint_numbers.index(j) for j in self.locked_joints]]
