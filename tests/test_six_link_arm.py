@@ -160,3 +160,11 @@ def test_case_csv_carries_the_frozen_joints():
     held = paper_arm().held_torques(table.q, table.qd, table.qdd)
     np.testing.assert_allclose(column["T5"], held[:, 0], rtol=0, atol=1e-14)
     assert 0.05 < np.abs(column["T5"]).max() < 1.0  # a wrist yaw's torque: small, not zero
+
+
+def test_the_six_joint_arm_moving_agrees_with_pinocchio():
+    """All six joints moving (wrist yaw and roll too): L-E against pinocchio's RNEA."""
+    six = paper_arm(payload=1.0, frozen=False)
+    q, qd, qdd = states(6, seed=11)
+    assert_close_rel(six.inverse_dynamics(q, qd, qdd), pinocchio_inverse_dynamics(to_pinocchio(six), q, qd, qdd),
+                     1e-12)
