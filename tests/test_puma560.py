@@ -49,10 +49,11 @@ def test_the_inertia_matrix_stays_positive_definite(puma):
     assert np.linalg.eigvalsh(D)[:, 0].min() > 0
 
 
-def test_the_six_joint_closed_form_equals_the_numeric_dynamics(puma):
+@pytest.mark.parametrize("simplify", [True, False])
+def test_the_six_joint_closed_form_equals_the_numeric_dynamics(puma, simplify):
     from ledlib.symbolic import closed_form
 
-    f = closed_form(puma).numeric()
+    f = closed_form(puma, simplify=simplify).numeric()
     rng = np.random.default_rng(6)
     q, qd, qdd = (rng.uniform(-np.pi, np.pi, (20, 6)) for _ in range(3))
     expected = puma.inverse_dynamics(q, qd, qdd)

@@ -4,7 +4,9 @@ The paper defines the coefficients by trace sums over the 4×4 matrices U_ij (eq
 expanding and simplifying those is slow and reads like nothing a textbook prints, so
 :mod:`~ledlib.symbolic.derivation` derives the same coefficients from the energies instead,
 simplifying every small piece as it is made (:mod:`~ledlib.symbolic.simplify`) from exact
-parameters (:mod:`~ledlib.symbolic.exact`). :mod:`~ledlib.symbolic.codegen` compiles a closed
+parameters (:mod:`~ledlib.symbolic.exact`); without simplification (for the numeric code of
+a general arm) it names every piece as an intermediate of a straight-line program
+(:mod:`~ledlib.symbolic.program`). :mod:`~ledlib.symbolic.codegen` compiles a closed
 form to vectorised numpy code, and :mod:`~ledlib.symbolic.notation` writes it in the paper's
 c_23 notation for reading. **C is the gravity vector** (paper notation), h the Coriolis and
 centrifugal terms.

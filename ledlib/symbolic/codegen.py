@@ -1,7 +1,9 @@
 """Fast numpy code generated from a closed form: :class:`NumericClosedForm`.
 
-Common subexpressions are eliminated once, then the code is evaluated on blocks of samples
-that stay in cache.
+A simplified closed form has its common subexpressions eliminated once (sympy's cse); an
+unsimplified one (``simplify=False``) already is a straight-line program of named intermediates
+(:mod:`ledlib.symbolic.program`) and is printed line by line. The code is evaluated on blocks
+of samples that stay in cache.
 """
 
 
@@ -16,23 +18,68 @@ from ..validate import joint_arrays, real_array
 BLOCK = 4096
 
 
-def _compile(name, outputs, arrays, parameters):
-    """Python source for ``name(*arrays, params) -> list of outputs`` via cse, and the function."""
-    printer = NumPyPrinter({"fully_qualified_modules": True, "allow_unknown_functions": False})
-    inputs = {}
+class _Printer(NumPyPrinter):
+    """numpy code with the symbols printed by the given names (no substitution needed).
+
+    Sums, products, integer powers, numbers and cos/sin — all a closed form is made of — are
+    printed directly; anything else by sympy's NumPyPrinter.
+    """
+
+    def __init__(self, names):
+        super().__init__({"fully_qualified_modules": True, "allow_unknown_functions": False, "order": "none"})
+        self.names = names
+
+    def code(self, e):
+        if e in self.names:
+            return self.names[e]
+        if e.is_Integer:
+            return str(int(e))
+        if e.is_Rational:
+            return f"({e.p}/{e.q})"
+        if e.is_Float:
+            return repr(float(e))
+        if e.is_Add:
+            return "(" + " + ".join(self.code(a) for a in e.args) + ")"
+        if e.is_Mul:
+            return "*".join(self.code(a) for a in e.args)
+        if e.is_Pow and e.exp.is_Integer and e.exp > 0:
+            base = self.code(e.base) if e.base.is_Symbol else f"({self.code(e.base)})"
+            return f"{base}**{int(e.exp)}"
+        if isinstance(e, (sp.cos, sp.sin)):
+            return f"numpy.{type(e).__name__}({self.code(e.args[0])})"
+        return f"({self.doprint(e)})"
+
+    def _print_Symbol(self, expr):
+        return self.names.get(expr) or super()._print_Symbol(expr)
+
+    def _print_Dummy(self, expr):
+        return self.names.get(expr) or super()._print_Dummy(expr)
+
+
+def _compile(name, outputs, arrays, parameters, program=None):
+    """Python source for ``name(*arrays, params) -> list of outputs``, and the function.
+
+    With a :class:`~ledlib.symbolic.program.Program` the outputs are in its intermediates and the
+    code is the program's lines they need; without one, common subexpressions are found by cse.
+    """
+    names = {}
     lines = [f"def {name}({', '.join(f'a{k}' for k in range(len(arrays)))}, p):"]
     for k, symbols in enumerate(arrays):
         for j, s in enumerate(symbols):
-            inputs[s] = sp.Symbol(f"a{k}_{j}")
+            names[s] = f"a{k}_{j}"
             lines.append(f"    a{k}_{j} = a{k}[..., {j}]")
     for j, s in enumerate(parameters):
-        inputs[s] = sp.Symbol(f"p_{j}")
+        names[s] = f"p_{j}"
         lines.append(f"    p_{j} = p[{j}]")
-    outputs = [sp.sympify(e).xreplace(inputs) for e in outputs]
-    temps, reduced = sp.cse(outputs, symbols=sp.numbered_symbols("x"), optimizations="basic")
+    if program is None:
+        temps, outputs = sp.cse(outputs, symbols=sp.numbered_symbols("x", cls=sp.Dummy), optimizations="basic")
+    else:
+        temps = program.lines(outputs)
+    names.update((t, f"x{k}") for k, (t, _) in enumerate(temps))
+    printer = _Printer(names)
     for t, e in temps:
-        lines.append(f"    {t} = {printer.doprint(e)}")
-    lines.append(f"    return [{', '.join(printer.doprint(e) for e in reduced)}]")
+        lines.append(f"    {names[t]} = {printer.code(e)}")
+    lines.append(f"    return [{', '.join(printer.code(sp.sympify(e)) for e in outputs)}]")
     source = "\n".join(lines)
     namespace = {"numpy": np}
     exec(compile(source, f"<ledlib.symbolic {name}>", "exec"), namespace)  # our own generated code
@@ -90,22 +137,25 @@ class NumericClosedForm:
 
     def _outputs(self, kind):
         cf, n = self.cf, self.n
+        D, h, C = (cf._raw[name] for name in "DhC")  # in the program's intermediates, if it has one
         if kind == "inverse_dynamics":
-            return list(cf.torque), (cf.q, cf.qd, cf.qdd)
+            return list(D * sp.Matrix(cf.qdd) + h + C), (cf.q, cf.qd, cf.qdd)
         if kind == "inertia_matrix":
-            return [cf.D[i, k] for i in range(n) for k in range(i, n)], (cf.q,)
+            return [D[i, k] for i in range(n) for k in range(i, n)], (cf.q,)
         if kind == "velocity_terms":
-            return list(cf.h), (cf.q, cf.qd)
-        return list(cf.C), (cf.q,)
+            return list(h), (cf.q, cf.qd)
+        return list(C), (cf.q,)
 
     def _function(self, kind):
         """The generated function of one method and the parameter names it needs."""
         if kind not in self._functions:
             outputs, arrays = self._outputs(kind)
-            inputs = set().union(*arrays)
-            used = set().union(*(sp.sympify(e).free_symbols for e in outputs)) - inputs
+            program = self.cf._program
+            steps = program.lines(outputs) if program else []
+            inputs = set().union(*arrays, (s for s, _ in steps))
+            used = set().union(*(sp.sympify(e).free_symbols for e in [*outputs, *(e for _, e in steps)])) - inputs
             used = sorted(used, key=lambda s: s.name)
-            function, self.sources[kind] = _compile(kind, outputs, arrays, used)
+            function, self.sources[kind] = _compile(kind, outputs, arrays, used, program)
             self._functions[kind] = function, tuple(s.name for s in used)
         return self._functions[kind]
 

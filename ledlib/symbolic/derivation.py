@@ -28,6 +28,16 @@ derives the same coefficients from the energies instead, keeping every piece sma
    ``C_i = −Σ_j m_j G U_ji r̄_j``. **C is the gravity vector** (paper notation), not the Coriolis
    matrix of many other libraries; Coriolis and centrifugal terms are h.
 
+With ``simplify=False`` (the numeric code of a general arm) the same walk names every piece
+as an intermediate of a straight-line program instead of simplifying it
+(:mod:`ledlib.symbolic.program`), and steps 3 and 4 take a shortcut that needs no
+differentiation by q: each body's Newton–Euler force and moment at q̈ = 0, from the rates of its
+velocities (one forward-mode pass), projected on its Jacobians give its share of h, and
+``C_i = −Σ_links m g·v_c,i`` (g and the Jacobian column in the link's frame). D, h, C are the
+program's outputs, expanded into the joint symbols when first read; ``christoffel`` and
+``gravity_term`` differentiate through the program on request. A general six-joint arm
+derives in seconds; its simplified form (``simplify=True``) takes minutes.
+
 The result is a :class:`ClosedForm`; :meth:`ClosedForm.numeric` compiles it
 (:mod:`ledlib.symbolic.codegen`).
 """
@@ -40,19 +50,9 @@ import sympy as sp
 from ..errors import LedlibError
 from .codegen import NumericClosedForm
 from .exact import exact
+from .program import Program, newton_euler_shares
 from .simplify import pythagoras, shortest
-
-
-def _vec(*entries):
-    return sp.Matrix(entries)
-
-
-def _cross(a, b):
-    return _vec(a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
-
-
-def _dot(a, b):
-    return sum((a[i] * b[i] for i in range(3)), sp.Integer(0))
+from .vectors import cross, dh_rotation, dot, matvec, vec
 
 
 class ClosedForm:
@@ -78,25 +78,44 @@ class ClosedForm:
     V : sympy expression
         Potential energy, J (zero with every centre of mass at the base origin's height).
     seconds : float
-        Wall-clock time the derivation took, s.
+        Wall-clock time the derivation took, s (with ``simplify=False`` not counting the
+        expansion of D, h, C and V, done when each is first read).
     """
 
-    def __init__(self, robot, q, qd, qdd, D, link_D, C, V_parts, owners, seconds, short=shortest):
+    def __init__(self, robot, q, qd, qdd, D, link_D, C, V_parts, owners, seconds, short=shortest, program=None,
+                 h=None):
         self.robot = robot
         self.n = len(q)
         self.q, self.qd, self.qdd = q, qd, qdd
-        self.D, self.C = D, C
-        self.V = sum(V_parts, sp.Integer(0))
         self._link_D = link_D  # per body: {(i, k): share of D_ik}, i ≤ k, 0-based
         self._V_parts = V_parts
         self._owners = owners  # per body: 0-based position of the moving link it belongs to
         self._gamma = {}
-        self._short = short  # how each piece is simplified (not at all with simplify=False)
+        self._short = short  # how each piece is simplified (named as an intermediate with simplify=False)
+        self._program = program  # the straight-line program of simplify=False, else None
+        self._diff = program.diff if program else (lambda expr, m: sp.diff(expr, q[m]))
         start = time.perf_counter()
-        self.h = sp.Matrix([self._h_row(i) for i in range(self.n)])
+        if h is None:
+            h = sp.Matrix([self._h_row(i) for i in range(self.n)])
+        self._raw = {"D": D, "h": h, "C": C, "V": sum(V_parts, sp.Integer(0))}  # in intermediates, if any
+        self._expanded = {}
         self.seconds = seconds + time.perf_counter() - start
         symbols = _robot_symbols(robot)
         self.parameters = tuple(sorted(symbols, key=lambda s: s.name))
+
+    def _expand(self, expr):
+        return self._program.expand(expr) if self._program else expr
+
+    def _public(self, name):
+        if name not in self._expanded:
+            raw = self._raw[name]
+            self._expanded[name] = raw.applyfunc(self._expand) if isinstance(raw, sp.MatrixBase) else self._expand(raw)
+        return self._expanded[name]
+
+    D = property(lambda self: self._public("D"), doc="Inertia matrix D(q), sympy Matrix (n, n), kg·m².")
+    h = property(lambda self: self._public("h"), doc="Coriolis and centrifugal terms h(q, q̇), (n, 1), N·m.")
+    C = property(lambda self: self._public("C"), doc="**Gravity** terms C(q), (n, 1), N·m.")
+    V = property(lambda self: self._public("V"), doc="Potential energy V(q), J.")
 
     def _d(self, shares, i, k):
         return shares.get((min(i, k), max(i, k)), sp.Integer(0))
@@ -104,11 +123,10 @@ class ClosedForm:
     def _gamma_entry(self, i, k, m):
         key = (i, min(k, m), max(k, m))
         if key not in self._gamma:
-            q = self.q
             total = sp.Integer(0)
             for shares in self._link_D:
-                piece = (sp.diff(self._d(shares, i, k), q[m]) + sp.diff(self._d(shares, i, m), q[k])
-                         - sp.diff(self._d(shares, k, m), q[i])) / 2
+                piece = (self._diff(self._d(shares, i, k), m) + self._diff(self._d(shares, i, m), k)
+                         - self._diff(self._d(shares, k, m), i)) / 2
                 total += self._short(piece)
             self._gamma[key] = total
         return self._gamma[key]
@@ -145,7 +163,7 @@ class ClosedForm:
         l3*l4*m4*sin(q4)/2
         """
         self._check_positions("christoffel", i=i, k=k, m=m)
-        return self._gamma_entry(i - 1, k - 1, m - 1)
+        return self._expand(self._gamma_entry(i - 1, k - 1, m - 1))
 
     def trace_term(self, j, i, k):
         """Tr(U_ji J_j U_jkᵀ) in closed form: moving link j's share of D_ik, paper eq 15, kg·m².
@@ -170,7 +188,7 @@ class ClosedForm:
         self._check_positions("trace_term", j=j, i=i, k=k)
         key = (min(i, k) - 1, max(i, k) - 1)
         pairs = zip(self._link_D, self._owners, strict=True)
-        return sum((shares.get(key, 0) for shares, owner in pairs if owner == j - 1), sp.Integer(0))
+        return self._expand(sum((shares.get(key, 0) for shares, owner in pairs if owner == j - 1), sp.Integer(0)))
 
     def gravity_term(self, j, i):
         """−m_j G U_ji r̄_j in closed form: moving link j's share of C_i, paper eqs 11–14, N·m.
@@ -193,8 +211,9 @@ class ClosedForm:
         g*l4*m4*cos(q2 + q3 + q4)/2
         """
         self._check_positions("gravity_term", j=j, i=i)
-        return sum((self._short(sp.diff(v, self.q[i - 1])) for v, owner in zip(self._V_parts, self._owners, strict=True)
-                    if owner == j - 1), sp.Integer(0))
+        parts = zip(self._V_parts, self._owners, strict=True)
+        return self._expand(sum((self._short(self._diff(v, i - 1)) for v, owner in parts if owner == j - 1),
+                                sp.Integer(0)))
 
     def _check_positions(self, where, **indices):
         for name, p in indices.items():
@@ -235,11 +254,6 @@ def _as_is(expr):
     return expr
 
 
-def _rotation(theta, alpha):
-    ct, st, ca, sa = sp.cos(theta), sp.sin(theta), sp.cos(alpha), sp.sin(alpha)
-    return sp.Matrix([[ct, -st * ca, st * sa], [st, ct * ca, -ct * sa], [0, sa, ca]])
-
-
 def _robot_symbols(robot):
     """Every free symbol in the robot's parameters and gravity."""
     values = list(robot.gravity)
@@ -268,10 +282,12 @@ def closed_form(robot, simplify=True):
         (:func:`exact`). A locked model (``robot.lock(2, at=...)``) works the same way.
     simplify : bool
         True (default): every small piece is simplified as it is made — the readable forms of
-        the notebooks, a few seconds for the paper's arm, longer for six joints with general
-        twists. False: the plain products, not simplified — for the numeric code of larger arms
-        (:meth:`ClosedForm.numeric` eliminates common subexpressions anyway), derived much
-        faster; the values are the same.
+        the notebooks, a few seconds for the paper's arm, about 10 s for the PUMA 560, minutes
+        for six joints with general twists and offsets. False: no simplification — a
+        straight-line program of named intermediates (module docstring), for the numeric code
+        of any arm: a general six-joint arm derives and compiles in seconds. The values are the
+        same; ``.D``, ``.h``, ``.C`` are then the plain, unsimplified products, expanded from the
+        program when first read.
 
     Returns
     -------
@@ -296,19 +312,31 @@ def closed_form(robot, simplify=True):
     ((q1, q2, q3, q4), g*l4*m4*cos(q2 + q3 + q4)/2)
     >>> cf.D[3, 3], cf.D[2, 3]
     (l4**2*m4/3, l4*m4*(l3*cos(q4)/2 + l4/3))
+
+    A general six-joint arm (random twists, offsets, centres of mass and inertia tensors) for its
+    numeric code, against the numeric Newton–Euler:
+
+    >>> from ledlib.bench import random_chain
+    >>> robot = random_chain(6)
+    >>> f = closed_form(robot, simplify=False).numeric()
+    >>> q, qd, qdd = np.full(6, 0.3), np.full(6, -0.5), np.full(6, 1.0)    # rad, rad/s, rad/s²
+    >>> bool(np.allclose(f.inverse_dynamics(q, qd, qdd), robot.inverse_dynamics(q, qd, qdd, method="newton-euler")))
+    True
     """
     start = time.perf_counter()
-    tidy, short = (pythagoras, shortest) if simplify else (_as_is, _as_is)
     q, qd, qdd = _joint_symbols(robot)
     clash = {s.name for s in q + qd + qdd} & {s.name for s in _robot_symbols(robot)}
     if clash:
         raise LedlibError(f"closed_form: parameter symbols {sorted(clash)} clash with the joint symbols")
+    program = None if simplify else Program(q, qd)
+    tidy, short, name = (pythagoras, shortest, _as_is) if simplify else (program.define,) * 3
     n = len(q)
-    gravity = _vec(*(exact(x) for x in robot.gravity))
+    gravity = vec(*(exact(x) for x in robot.gravity))
     omega = [sp.zeros(3, 1) for _ in range(n)]  # Jacobian columns of the current frame, in it
     vel = [sp.zeros(3, 1) for _ in range(n)]
     g_here, height = gravity, sp.Integer(0)    # gravity in the current frame; G·p of its origin
     link_D, V_parts, owners = [], [], []
+    h, C = sp.zeros(n, 1), sp.zeros(n, 1)  # simplify=False: from the Jacobians, as the walk goes
     p = -1  # position of the last moving joint
     for link in robot.links:
         a, d = exact(link.a), exact(link.d)
@@ -318,43 +346,53 @@ def closed_form(robot, simplify=True):
             theta = theta + q[p]
         elif link.joint == "prismatic":
             p += 1
-            d = d + q[p]
-        R = _rotation(theta, alpha)
-        t = _vec(a * sp.cos(theta), a * sp.sin(theta), d)
+            d = name(d + q[p])
+        ct, st = name(sp.cos(theta)), name(sp.sin(theta))
+        R = dh_rotation(ct, st, name(sp.cos(alpha)), name(sp.sin(alpha)))
+        t = vec(name(a * ct), name(a * st), d)
         Rt = R.T
         for k in range(p + 1 if link.joint == "fixed" else p):
             if omega[k].is_zero_matrix and vel[k].is_zero_matrix:
                 continue
-            vel[k] = (Rt * (vel[k] + _cross(omega[k], t))).applyfunc(tidy)
-            omega[k] = (Rt * omega[k]).applyfunc(tidy)
-        z = _vec(0, 0, 1)
+            vel[k] = matvec(Rt, vel[k] + cross(omega[k], t)).applyfunc(tidy)
+            omega[k] = matvec(Rt, omega[k]).applyfunc(tidy)
+        z = vec(0, 0, 1)
         if link.joint == "revolute":
-            omega[p] = (Rt * z).applyfunc(tidy)
-            vel[p] = (Rt * _cross(z, t)).applyfunc(tidy)
+            omega[p] = matvec(Rt, z).applyfunc(tidy)
+            vel[p] = matvec(Rt, cross(z, t)).applyfunc(tidy)
         elif link.joint == "prismatic":
-            vel[p] = (Rt * z).applyfunc(tidy)
-        height = tidy(height + _dot(g_here, t))
-        g_here = (Rt * g_here).applyfunc(tidy)
+            vel[p] = matvec(Rt, z).applyfunc(tidy)
+        height = tidy(height + dot(g_here, t))
+        g_here = matvec(Rt, g_here).applyfunc(tidy)
         # this link as a body: mass, centre of mass and inertia about it, in its frame
         mass = exact(link.mass)
-        com = _vec(*(exact(x) for x in list(link.com)))
+        com = vec(*(exact(x) for x in list(link.com)))
         inertia = sp.Matrix(3, 3, [exact(x) for x in np.asarray(link.inertia.tolist(), dtype=object).ravel()])
         if (mass == 0 and inertia.is_zero_matrix) or p < 0:
             continue  # no body, or a fixed link before the first joint (part of the base)
         owners.append(p)
-        V_parts.append(short(-mass * (height + _dot(g_here, com))))
-        vc = [(vel[k] + _cross(omega[k], com)).applyfunc(tidy) for k in range(p + 1)]
+        V_parts.append(short(-mass * (height + dot(g_here, com))))
+        vc = [(vel[k] + cross(omega[k], com)).applyfunc(tidy) for k in range(p + 1)]
+        if program:  # I ω_k named once for all i
+            spin = [matvec(inertia, omega[k]).applyfunc(name) for k in range(p + 1)]
         shares = {}
         for i in range(p + 1):
             for k in range(i, p + 1):
-                share = mass * _dot(vc[i], vc[k]) + (omega[i].T * inertia * omega[k])[0]
+                rotation = dot(omega[i], spin[k]) if program else (omega[i].T * inertia * omega[k])[0]
+                share = mass * dot(vc[i], vc[k]) + rotation
                 share = short(share)
                 if share != 0:
                     shares[i, k] = share
         link_D.append(shares)
+        if program:
+            for i, (h_i, C_i) in enumerate(newton_euler_shares(program, mass, inertia, vc, omega[:p + 1], g_here)):
+                h[i], C[i] = h[i] + h_i, C[i] + C_i
     D = sp.zeros(n, n)
     for i in range(n):
         for k in range(i, n):
             D[i, k] = D[k, i] = sum((s.get((i, k), 0) for s in link_D), sp.Integer(0))
-    C = sp.Matrix([sum((short(sp.diff(v, q[i])) for v in V_parts), sp.Integer(0)) for i in range(n)])
-    return ClosedForm(robot, q, qd, qdd, D, link_D, C, V_parts, owners, time.perf_counter() - start, short)
+    if not program:
+        C = sp.Matrix([sum((short(sp.diff(v, q[i])) for v in V_parts), sp.Integer(0)) for i in range(n)])
+        h = None  # from the Christoffel symbols of D
+    return ClosedForm(robot, q, qd, qdd, D, link_D, C, V_parts, owners, time.perf_counter() - start, short,
+                      program, h)
