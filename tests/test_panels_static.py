@@ -12,12 +12,13 @@ import nbformat
 import numpy as np
 import pytest
 from matplotlib.figure import Figure
+from matplotlib.layout_engine import PlaceHolderLayoutEngine
 from nbconvert import HTMLExporter
 from PIL import Image
 
 from ledlib.cases import paper_case, torque_stats
 from ledlib.ui import case_panels, inertia_panels, kinematics_panels
-from ledlib.ui.panel import Panel, figures_png, slider, text_figure
+from ledlib.ui.panel import Panel, _png, figures_png, slider, text_figure
 
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 
@@ -258,3 +259,35 @@ def test_inertia_panel_updates_its_figure_in_place_as_a_new_one_would_look():
             np.testing.assert_array_equal(image.get_array(), new_image.get_array())
             assert image.get_clim() == new_image.get_clim()
     assert any(t.get_color() == "white" for t in fig.axes[0].texts)  # J_44 = 17.5 kg > 0.6 · 20
+    (image,) = fig.axes[0].get_images()
+    assert image.get_array()[3, 3] == 17.5 and image.get_array()[0, 0] == pytest.approx(17.5 * 1.2**2 / 3)  # m, m l²/3
+
+
+def test_inertia_panel_is_laid_out_once_and_redrawn_as_a_new_panel_looks():
+    panel = inertia_panels.link_inertia_panel(mass=5.0, length=0.4)
+    fig = panel.figures[0]
+    positions = [ax.get_position().bounds for ax in fig.axes]
+    assert isinstance(fig.get_layout_engine(), PlaceHolderLayoutEngine)  # a redraw has no layout pass
+    for mass, length in [(20.0, 1.5), (0.1, 0.05), (9.3, 0.77)]:
+        panel.controls["mass"].value, panel.controls["length"].value = mass, length
+        shown = np.asarray(Image.open(io.BytesIO(_png(fig))).convert("RGB")).astype(int)
+        new = inertia_panels.link_inertia_panel(mass=mass, length=length).figures[0]
+        assert np.abs(shown - np.asarray(Image.open(io.BytesIO(_png(new))).convert("RGB")).astype(int)).max() <= 2
+    assert [ax.get_position().bounds for ax in fig.axes] == positions
+
+
+def test_in_place_updates_refuse_a_drawing_of_another_size():
+    from ledlib import LedlibError, paper_arm
+    from ledlib.viz.arm import draw_arm_pose, move_arm
+    from ledlib.viz.matrices import show_matrix, show_vector, update_matrix, update_vector
+
+    ax = Figure().add_subplot()
+    drawn = draw_arm_pose(ax, paper_arm().fkine(np.zeros(4)))
+    with pytest.raises(LedlibError, match="move_arm: 4 frames given for a drawing of 5"):
+        move_arm(drawn, paper_arm().fkine(np.zeros(4))[:4])  # a chain of three links
+    image = show_matrix(Figure().add_subplot(), np.eye(2))
+    with pytest.raises(LedlibError, match=r"update_matrix: a matrix of shape \(3, 3\) for a drawing of shape \(2, 2\)"):
+        update_matrix(image, np.eye(3))
+    bars = show_vector(Figure().add_subplot(), [1.0, 2.0])
+    with pytest.raises(LedlibError, match="update_vector: 3 values for a drawing of 2 bars"):
+        update_vector(bars, [1.0, 2.0, 3.0])

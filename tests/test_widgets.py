@@ -1,13 +1,16 @@
 """ledlib.ui: the compute functions, and the panels built headless (no kernel)."""
 
+import io
+
 import numpy as np
 import pytest
 import sympy as sp
 from matplotlib.figure import Figure
+from PIL import Image
 
 from ledlib import LedlibError, Link, Manipulator, paper_arm
 from ledlib.ui import coefficient_panels, inertia_panels, kinematics_panels
-from ledlib.ui.panel import Panel, slider
+from ledlib.ui.panel import Panel, _png, slider
 
 RNG = np.random.default_rng(7)
 
@@ -153,3 +156,95 @@ def test_coefficients_panel():
         np.testing.assert_allclose(panel.result[key], expected[key])
     assert "C is gravity" in panel.text
     assert len(panel.figures[0].axes) == 3
+
+
+# -- panels redraw in place ------------------------------------------------------------------
+def _pixels(fig):
+    """The figure as the panel shows it (its PNG), RGB, as int."""
+    return np.asarray(Image.open(io.BytesIO(_png(fig))).convert("RGB")).astype(int)
+
+
+def _arm_picture(fig):
+    """What an arm figure shows, per axes: its limits, the points of every line, the frame numbers' places."""
+    def points(artist):
+        return np.round(np.stack(artist.get_data_3d(), axis=1) if hasattr(artist, "get_data_3d")
+                        else artist.get_xydata(), 12).tolist()
+
+    def place(text):
+        return np.round(text.get_position_3d() if hasattr(text, "get_position_3d") else text.get_position(),
+                        12).tolist()
+
+    limits = ("get_xlim", "get_ylim", "get_zlim")
+    return [([np.round(getattr(ax, name)(), 12).tolist() for name in limits if hasattr(ax, name)],
+             [points(line) for line in ax.get_lines()], [place(text) for text in ax.texts]) for ax in fig.axes]
+
+
+@pytest.mark.parametrize("views", [("side", "top"), ("3d",)])
+def test_joint_angles_panel_moves_the_arm_in_its_figure_as_a_new_figure_would_draw_it(views):
+    panel = kinematics_panels.joint_angles_panel(q_deg=(0.0, 30.0, -60.0, 30.0), views=views)
+    fig = panel.figures[0]
+    _pixels(fig)  # shown once with the defaults
+    q_deg = (40.0, 75.0, -120.0, 100.0)
+    for control, value in zip(panel.controls.values(), q_deg, strict=True):
+        control.value = value
+    assert panel.figures[0] is fig
+    links = fig.axes[0].get_lines()[0]
+    points = np.stack(links.get_data_3d(), axis=1) if views == ("3d",) else links.get_xydata()
+    expected = tool_closed_form(np.radians(q_deg))
+    np.testing.assert_allclose(points[-1], expected[[0, 2]] if views[0] == "side" else expected, atol=1e-12)
+    fresh = kinematics_panels.joint_angles_panel(q_deg=q_deg, views=views).figures[0]
+    shown, new = _pixels(fig), _pixels(fresh)  # both drawn once: as the panel shows them
+    assert _arm_picture(fig) == _arm_picture(fresh)  # the limits (after the equal aspect), lines, frame numbers
+    if "3d" not in views:  # a 3-D Axes is not drawn quite the same twice (matplotlib): its pixels are not compared
+        assert np.abs(shown - new).max() <= 2
+
+
+def test_coefficients_panel_updates_its_figure_as_the_payload_and_a_mass_change():
+    q, qd = np.radians([30.0, 40.0, -70.0, 20.0]), np.array([0.5, -0.8, 1.2, 0.6])
+    panel = coefficient_panels.coefficients_panel(q, qd)
+    fig = panel.figures[0]
+    _pixels(fig)
+    before = panel.result
+    panel.controls["payload"].value = 4.0
+    assert panel.figures[0] is fig
+    ax_d, ax_h, ax_c = fig.axes
+    gravity = [bar.get_height() for bar in ax_c.patches]
+    reach = tool_closed_form(q)[:2] @ [np.cos(q[0]), np.sin(q[0])]  # horizontal tool distance from joint 1's axis
+    assert gravity[1] - before["C"][1] == pytest.approx(4.0 * 9.81 * reach, rel=1e-9)  # C2 carries m g r more
+    np.testing.assert_allclose(gravity, panel.result["C"])
+    np.testing.assert_allclose([text.get_position()[1] for text in ax_c.texts], gravity, atol=1e-9)  # on the bars
+    np.testing.assert_allclose([bar.get_height() for bar in ax_h.patches], panel.result["h"])
+    (image,) = ax_d.get_images()
+    np.testing.assert_allclose(image.get_array(), panel.result["D"])
+    assert image.get_clim() == (-np.abs(panel.result["D"]).max(), np.abs(panel.result["D"]).max())
+    panel.controls["m3"].value = 12.0
+    values = {name: control.value for name, control in panel.controls.items()}
+    fresh = coefficient_panels.coefficients_panel(q, qd, masses=[values[f"m{j}"] for j in range(1, 5)],
+                                                  lengths=[values[f"l{j}"] for j in range(1, 5)],
+                                                  payload=values["payload"]).figures[0]
+    assert np.abs(_pixels(fig) - _pixels(fresh)).max() <= 2  # bars, numbers and y limits as a new figure's
+
+
+def test_png_draws_the_figure_as_savefig_does_and_keeps_its_dpi():
+    panel = coefficient_panels.coefficients_panel(np.radians([30.0, 40.0, -70.0, 20.0]), np.zeros(4))
+    fig = panel.figures[0]
+    saved = io.BytesIO()
+    fig.savefig(saved, format="png", dpi=100)
+    shown = _pixels(fig)
+    assert np.abs(shown - np.asarray(Image.open(saved).convert("RGB")).astype(int)).max() <= 2
+    small, saved_small = Image.open(io.BytesIO(_png(fig, dpi=72))), io.BytesIO()
+    fig.savefig(saved_small, format="png", dpi=72)
+    assert small.size == Image.open(saved_small).size == (792, 244) and fig.dpi == 100
+    assert np.array_equal(_pixels(fig), shown)  # a redraw of an unchanged figure is the same picture
+
+
+@pytest.mark.parametrize("build", [
+    lambda: kinematics_panels.joint_angles_panel(q_deg=(20.0, 60.0, -100.0, 45.0)),
+    lambda: coefficient_panels.coefficients_panel(np.radians([30.0, 40.0, -70.0, 20.0]), np.ones(4))])
+def test_titles_fixed_at_the_top_are_where_matplotlib_would_place_them(build):
+    fig = build().figures[0]
+    fixed = _pixels(fig)
+    for ax in fig.axes:
+        ax.set_title(ax.get_title())  # automatic again: searched for at every draw
+        ax.set_subplotspec(ax.get_subplotspec())  # laid out from the start, as the first time
+    assert np.abs(_pixels(fig) - fixed).max() <= 2

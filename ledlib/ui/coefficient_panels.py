@@ -4,8 +4,8 @@
 import numpy as np
 
 from ..paper.arm import paper_arm, paper_arm_parameters
-from ..viz.matrices import show_matrix, show_vector
-from .panel import Panel, _figure, slider
+from ..viz.matrices import show_matrix, show_vector, update_matrix, update_vector
+from .panel import Panel, _figure, _title_at_top, slider
 
 
 def arm_coefficients(q, qd, masses=None, lengths=None, payload=0.0):
@@ -78,21 +78,32 @@ def coefficients_panel(q, qd, masses=None, lengths=None, payload=0.0):
         return arm_coefficients(q, qd, masses=[values[f"m{j}"] for j in range(1, 5)],
                                 lengths=[values[f"l{j}"] for j in range(1, 5)], payload=payload)
 
+    drawn = {}
+
     def render(result):
         with np.printoptions(precision=4, suppress=True, floatmode="fixed"):
             text = (f"D (kg·m²) =\n{np.round(result['D'], 4) + 0.0}\n"
                     f"h (N·m)   = {np.round(result['h'], 4) + 0.0}\n"
                     f"C (N·m)   = {np.round(result['C'], 4) + 0.0}   (C is gravity in the paper's notation)")
-        return text, [_figure_coefficients(result)]
+        if drawn:  # the same figure, its colours, bars and numbers updated (faster than a new one)
+            update_matrix(drawn["D"], result["D"])
+            update_vector(drawn["h"], result["h"])
+            update_vector(drawn["C"], result["C"])
+        else:
+            drawn.update(_figure_coefficients(result))
+        return text, [drawn["fig"]]
 
     return Panel(controls, compute, render, columns=3, title="paper arm: masses, lengths, payload")
 
 
 def _figure_coefficients(result):
+    """The panel's figure of D, h and C, and what is drawn for each (``"fig"``, ``"D"``, ``"h"``, ``"C"``)."""
     fig, (ax_d, ax_h, ax_c) = _figure(3, 11.0, 3.4)
-    show_matrix(ax_d, result["D"], title="D(q)", unit="kg·m²")
-    show_vector(ax_h, result["h"], title="h(q, q̇) Coriolis + centrifugal", unit="N·m", color="C1")
-    show_vector(ax_c, result["C"], title="C(q) gravity", unit="N·m", color="C2")
+    drawn = {"fig": fig, "D": show_matrix(ax_d, result["D"], title="D(q)", unit="kg·m²"),
+             "h": show_vector(ax_h, result["h"], title="h(q, q̇) Coriolis + centrifugal", unit="N·m", color="C1"),
+             "C": show_vector(ax_c, result["C"], title="C(q) gravity", unit="N·m", color="C2")}
     ax_h.set_xlabel("joint")
     ax_c.set_xlabel("joint")
-    return fig
+    for ax in fig.axes:
+        _title_at_top(ax)
+    return drawn

@@ -4,7 +4,7 @@
 import numpy as np
 
 from ..model.inertia import pseudo_inertia, rod
-from ..viz.matrices import show_matrix
+from ..viz.matrices import show_matrix, update_matrix
 from .panel import Panel, _figure, slider
 
 
@@ -72,23 +72,28 @@ def link_inertia_panel(mass=5.0, length=0.40, axis="-x"):
 
     def render(J):
         rows = [" ".join(f"{v:9.4f}" for v in row) for row in np.round(J, 4) + 0.0]
-        if not drawn:
-            fig, (ax,) = _figure(1, 4.8, 3.6)
-            image = show_matrix(ax, J, labels=["x", "y", "z", "1"], fmt="{:.3g}", title="J_i (rod, eq 33)")
-            image.set_clim(-limit, limit)  # one colour scale for every slider position
-            bar = fig.colorbar(image, ax=ax, shrink=0.9)
-            bar.set_label("kg·m² (3×3 block), kg·m (row, column 4), kg (corner)", fontsize=8)
-            drawn.update(fig=fig, image=image)
-        else:  # the same figure, its image and numbers updated (faster than a new one)
-            drawn["image"].set_data(J)
-            scale = float(np.abs(J).max()) or 1.0
-            for text, value in zip(drawn["image"].axes.texts, J.flat, strict=True):
-                text.set_text(f"{0.0 if abs(value) <= 1e-12 * scale else value:.3g}")  # as show_matrix writes
-        for text, value in zip(drawn["image"].axes.texts, J.flat, strict=True):  # by the fixed scale
-            text.set_color("white" if abs(value) > 0.6 * limit else "black")
+        if drawn:  # the same figure, its colours and numbers updated (faster than a new one)
+            update_matrix(drawn["image"], J, limit=limit)
+        else:
+            drawn["fig"], drawn["image"] = _inertia_figure(J, limit)
         return "J_i (kg·m², kg·m, kg) =\n" + "\n".join(rows), [drawn["fig"]]
 
     return Panel(controls, compute, render, columns=2, title="rod link: mass and length")
+
+
+def _inertia_figure(J, limit):
+    """The panel's figure of J_i, its colour scale ±limit for every slider position, and its image.
+
+    Its layout is computed once and kept: what changes later (colours, numbers inside the
+    cells) cannot change it, and a redraw without the layout pass takes half the time.
+    """
+    fig, (ax,) = _figure(1, 4.8, 3.6)
+    image = show_matrix(ax, J, labels=["x", "y", "z", "1"], fmt="{:.3g}", title="J_i (rod, eq 33)", limit=limit)
+    bar = fig.colorbar(image, ax=ax, shrink=0.9)
+    bar.set_label("kg·m² (3×3 block), kg·m (row, column 4), kg (corner)", fontsize=8)
+    fig.draw_without_rendering()
+    fig.set_layout_engine("none")
+    return fig, image
 
 
 def inertia_colour_limit(mass_slider, length_slider, axis="-x"):

@@ -5,8 +5,8 @@ import numpy as np
 
 from ..errors import LedlibError
 from ..paper.arm import paper_arm
-from ..viz.arm import draw_arm
-from .panel import Panel, _figure, slider
+from ..viz.arm import draw_arm_pose, move_arm
+from .panel import Panel, _figure, _title_at_top, slider
 
 
 def arm_pose(q_deg, robot=None):
@@ -80,12 +80,29 @@ def joint_angles_panel(robot=None, q_deg=(0.0, 30.0, -60.0, 30.0), views=("side"
     def compute(**values):
         return arm_pose([values[name] for name in names], robot)
 
+    drawn = {}
+
     def render(result):
         frames, tool = result
         x, y, z = (0.0 if abs(v) < 5e-4 else v for v in tool)
-        fig, axes = _figure(len(views), 4.2 * len(views), 3.8, [("3d" if v == "3d" else None) for v in views])
-        for ax, view in zip(axes, views, strict=True):
-            draw_arm(ax, frames, view=view)
-        return f"tool at x = {x:.3f} m, y = {y:.3f} m, z = {z:.3f} m", [fig]
+        if drawn:  # the same figure, the arm moved in it (faster than a new one)
+            for arm in drawn["arms"]:
+                move_arm(arm, frames)
+                # the layout starts again where a new figure's does: the pose, not the last layout, sets it
+                arm.links.axes.set_subplotspec(arm.links.axes.get_subplotspec())
+        else:
+            drawn["fig"], drawn["arms"] = _arm_figure(frames, views)
+        return f"tool at x = {x:.3f} m, y = {y:.3f} m, z = {z:.3f} m", [drawn["fig"]]
 
     return Panel(controls, compute, render, columns=min(2, len(names)), title="joint angles")
+
+
+def _arm_figure(frames, views):
+    """The panel's figure, one drawing of the pose per view, and the artists of each drawing."""
+    fig, axes = _figure(len(views), 4.2 * len(views), 3.8, [("3d" if v == "3d" else None) for v in views])
+    arms = []
+    for ax, view in zip(axes, views, strict=True):
+        arms.append(draw_arm_pose(ax, frames, view=view))
+        if view != "3d":
+            _title_at_top(ax)
+    return fig, arms

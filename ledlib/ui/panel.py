@@ -53,7 +53,7 @@ class Panel(ipywidgets.VBox):
     and :attr:`figures` and, inside a Jupyter kernel, shown in :attr:`output`. The callback
     runs once with the defaults when the panel is built. :attr:`result`, :attr:`text` and
     :attr:`figures` follow every change at once; in a kernel the redisplay (drawing the
-    figures, ~0.1–0.4 s) waits ``show_delay_s`` for further changes, so a burst of changes (arrow
+    figures, ~0.05–0.3 s) waits ``show_delay_s`` for further changes, so a burst of changes (arrow
     keys on a slider) is drawn once, with the last values. The panel *is* the widget: end a
     notebook cell with it to display it. Its display carries, next to the widget view, a PNG of
     its title, text and current figures and a plain-text summary, which a renderer without the
@@ -265,9 +265,24 @@ def figures_png(figures, dpi=100):
 
 
 def _png(fig, dpi=100):
-    """The PNG bytes of a figure, drawn once (its constrained layout already fits it: no tight box)."""
+    """The PNG bytes of a figure, drawn once on its Agg canvas (its constrained layout fits it: no tight box).
+
+    ``savefig`` lays a figure with a layout engine out in a drawing pass of its own before it
+    draws it; drawing the canvas lays it out and draws it in one pass, and the canvas keeps its
+    pixel buffer from one redraw to the next. The PNG is compressed fast (level 1): about a tenth
+    larger, about half the encoding time.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from PIL import Image
+    canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
     buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=dpi)
+    kept, fig.dpi = fig.dpi, dpi
+    try:
+        canvas.draw()
+        image = Image.frombuffer("RGBA", canvas.get_width_height(physical=True), canvas.buffer_rgba())
+        image.save(buffer, format="png", compress_level=1, dpi=(dpi, dpi))
+    finally:
+        fig.dpi = kept
     return buffer.getvalue()
 
 
@@ -279,6 +294,15 @@ def _in_kernel():
         return False
     shell = get_ipython()
     return shell is not None and getattr(shell, "kernel", None) is not None
+
+
+def _title_at_top(ax):
+    """Fix a 2-D Axes' title at its top (y = 1): where matplotlib puts it when nothing is drawn above the Axes.
+
+    Left automatic, the title's place is searched again at every draw (a tight box of the y axis
+    per title): about a sixth of a panel's redraw. A 3-D Axes places its title differently.
+    """
+    ax.set_title(ax.get_title(), y=1.0)
 
 
 def _figure(ncols, width, height, projection=None):
