@@ -101,7 +101,7 @@ def run(args, figures=None):
         From a parser :func:`add_arguments` filled.
     figures : callable, optional
         ``figures(result) -> [(caption, Figure)]`` for the HTML report
-        (:func:`ledlib.viz.sizing.report_figures`; ``python -m ledlib size`` passes it). Without
+        (:func:`ledlib.ui.sizing_panels.report_figures`; ``python -m ledlib size`` passes it). Without
         it the report has the tables only.
 
     Raises
@@ -171,13 +171,53 @@ def run(args, figures=None):
         where = write_output(args.csv, lambda target: report.write_csv(result, target))
         print(f"wrote {len(result.selections)} rows to {where}", file=notes)
     if args.report is not None:
-        shown = {"robot": report.shown_path(robot_path), "duty cycles": ", ".join(c.name for c in cycles),
-                 "workcell": report.shown_path(args.workcell) if not trajectories else "-",
-                 "catalog": f"{report.shown_path(args.catalog)} ({len(catalog.gears)} gears, "
-                            f"{len(catalog.motors)} motors)",
-                 "material": structure.material.name if structure is not None else "as in the robot file",
-                 "payload": f"{payload:g} kg", "torque safety factor": f"{safety:g}"}
+        shown = report_inputs(robot_path, [c.name for c in cycles], None if trajectories else args.workcell,
+                              args.catalog, catalog, structure.material.name if structure is not None else None,
+                              payload, safety)
         drawn = figures(result) if figures is not None else []
         report.write_report(result, args.report, drawn, shown)
         print(f"wrote the report to {args.report}", file=notes)
     return 0
+
+
+def report_inputs(robot_path, cycle_names, workcell, catalog_path, catalog, material, payload_kg, safety):
+    """What the report lists under "Inputs": the files, duty cycles, material, payload and safety factor.
+
+    Parameters
+    ----------
+    robot_path, catalog_path : str or pathlib.Path
+        As given to ``--robot`` and ``--catalog``.
+    cycle_names : sequence of str
+        The duty cycles' names.
+    workcell : str or None
+        As given to ``--workcell``; None when the cycles come from ``--trajectory`` files.
+    catalog : ledlib.sizing.catalog.Catalog
+    material : str or None
+        The links' material; None when the robot file has no ``[sizing]`` table.
+    payload_kg : float
+        kg.
+    safety : float
+        The torque safety factor.
+
+    Returns
+    -------
+    dict of str to str
+
+    Examples
+    --------
+    >>> from ledlib.sizing.catalog import load_catalog
+    >>> report_inputs(DEFAULT_ROBOT, ["case 1", "case 2"], DEFAULT_WORKCELL, DEFAULT_CATALOG, load_catalog(),
+    ...               "steel", 2.0, 1.5)["catalog"]
+    'data/actuators (114 gears, 13 motors)'
+    """
+    from ..files import resolve
+    from .report import shown_path
+
+    def shown(path):  # data/... from any working directory, as the files are found
+        return shown_path(resolve(path))
+
+    return {"robot": shown(robot_path), "duty cycles": ", ".join(cycle_names),
+            "workcell": shown(workcell) if workcell is not None else "-",
+            "catalog": f"{shown(catalog_path)} ({len(catalog.gears)} gears, {len(catalog.motors)} motors)",
+            "material": material if material is not None else "as in the robot file",
+            "payload": f"{payload_kg:g} kg", "torque safety factor": f"{safety:g}"}

@@ -1,11 +1,13 @@
 """Notebook 08's panel (material, link lengths, payload, move time, safety factor → the drives
 selected, their operating points and gear loads), and the figures of the sizing report.
 
-Three parts (STYLE.md point 7): **compute** :func:`sizing_response` (pure: sizes the paper arm
-with the given values, or returns the error text when the arm cannot reach the route),
-**plot** :func:`render_sizing` (text and figures through :mod:`ledlib.viz.sizing`), **panel**
-:func:`sizing_panel` (explicit controls, ``continuous_update=False``, through
-:class:`ledlib.ui.panel.Panel`, which runs the callback once with the defaults).
+Three parts (STYLE.md point 7): **compute** :func:`sizing_response` (pure: sizes the paper arm,
+or another robot file with a ``[sizing]`` table, with the given values, or returns the error text
+when the arm cannot reach the route), **plot** :func:`render_sizing` (text and figures through
+:mod:`ledlib.viz.sizing`), **panel** :func:`sizing_panel` (explicit controls,
+:func:`sizing_controls`, ``continuous_update=False``, through :class:`ledlib.ui.panel.Panel`,
+which runs the callback once with the defaults). The sizing app (:mod:`ledlib.ui.sizing_app`)
+reuses the compute, the controls and the report's figures.
 """
 
 import functools
@@ -17,10 +19,12 @@ from matplotlib.figure import Figure
 from ..cases import build_case
 from ..cases.metrics import FieldsByKey
 from ..errors import LedlibError
+from ..files import resolve
 from ..sizing.arm import size_arm
 from ..sizing.catalog import load_catalog, load_materials
 from ..sizing.checks import Rules
-from ..sizing.report import selection_table
+from ..sizing.command import DEFAULT_CATALOG, DEFAULT_ROBOT
+from ..sizing.report import selection_table, shown_path
 from ..sizing.structure_file import load_structure
 from ..sizing.trajectory import trajectory_from_case
 from ..viz.sizing import plot_gear_load, plot_margins, plot_mass_history, plot_operating_points
@@ -28,11 +32,41 @@ from .panel import Panel, slider
 
 
 @functools.cache
-def _inputs():
-    """The paper arm's sizing structure, the catalog and each case's own 7..9 time, read once."""
-    structure = load_structure()
+def sizing_inputs(robot_file=DEFAULT_ROBOT, catalog=DEFAULT_CATALOG):
+    """A robot file's sizing structure, a catalog and each case's own 7..9 time, read once per pair of files.
+
+    Parameters
+    ----------
+    robot_file : str
+        A robot TOML with a ``[sizing]`` table (``python -m ledlib size --robot``).
+    catalog : str
+        A catalog folder (``--catalog``).
+
+    Returns
+    -------
+    structure : ledlib.sizing.structure.Structure
+    catalog : ledlib.sizing.catalog.Catalog
+    spans : dict of str to float
+        Case ``"1"``, ``"2"`` → the duration of its part 7..9 by the workcell's time law, s.
+
+    Raises
+    ------
+    LedlibError
+        A file cannot be read, or the robot file has no ``[sizing]`` table (one line, naming it).
+
+    Examples
+    --------
+    >>> structure, catalog, spans = sizing_inputs()
+    >>> structure.lengths_m[1:3], len(catalog.motors), {case: round(s, 2) for case, s in spans.items()}
+    ((0.4, 0.35), 13, {'1': 3.76, '2': 3.42})
+    """
+    structure = load_structure(robot_file)
+    if structure is None:
+        shown = shown_path(resolve(robot_file))
+        raise LedlibError(f"{shown} has no [sizing] table (link sections, material and drive seats), which these "
+                          f"controls need; python -m ledlib size --robot {shown} sizes its masses as they are")
     tables = {case: build_case(case, structure.robot) for case in ("1", "2")}
-    return structure, load_catalog(), {case: t.case_span[1] - t.case_span[0] for case, t in tables.items()}
+    return structure, load_catalog(catalog), {case: t.case_span[1] - t.case_span[0] for case, t in tables.items()}
 
 
 @dataclass(frozen=True, eq=False)
@@ -55,8 +89,9 @@ class SizingResponse(FieldsByKey):
     table: object = None
 
 
-def sizing_response(material, l2, l3, payload_kg=0.0, move_time_factor=1.0, safety=1.5):
-    """Size the paper arm's drives with the given material, lengths, payload, move time, safety.
+def sizing_response(material, l2, l3, payload_kg=0.0, move_time_factor=1.0, safety=1.5, robot_file=DEFAULT_ROBOT,
+                    catalog=DEFAULT_CATALOG):
+    """Size an arm's drives (the paper arm's by default) with the given material, lengths, payload, move time, safety.
 
     Parameters
     ----------
@@ -71,10 +106,15 @@ def sizing_response(material, l2, l3, payload_kg=0.0, move_time_factor=1.0, safe
         time law says; below 1 the tool is faster than the workcell allows — a what-if).
     safety : float
         Torque safety factor, >= 1.
+    robot_file : str
+        A robot TOML with a ``[sizing]`` table, as ``python -m ledlib size --robot`` takes it.
+    catalog : str
+        A catalog folder, as ``--catalog`` takes it.
 
     Returns
     -------
     SizingResponse
+        With ``error`` set (and nothing else) when the files cannot be read or the arm sized.
 
     Examples
     --------
@@ -83,11 +123,13 @@ def sizing_response(material, l2, l3, payload_kg=0.0, move_time_factor=1.0, safe
     (True, 'CSG-20-160-2UH')
     >>> "too far" in sizing_response("steel", 0.20, 0.20).error
     True
+    >>> sizing_response("steel", 0.40, 0.35, robot_file="data/robots/puma560.toml").error  # doctest: +ELLIPSIS
+    'data/robots/puma560.toml has no [sizing] table (link sections, material and drive seats), which ...'
     """
-    structure, catalog, spans = _inputs()
-    lengths = list(structure.lengths_m)
-    lengths[1:3] = [l2, l3]
     try:
+        structure, catalog, spans = sizing_inputs(robot_file, catalog)
+        lengths = list(structure.lengths_m)
+        lengths[1:3] = [l2, l3]
         arm = structure.with_material(material).with_payload(payload_kg).with_lengths(lengths)
         cycles = [trajectory_from_case(build_case(case, arm.robot, move_time_s=None if move_time_factor == 1 else
                                                   move_time_factor * span)) for case, span in spans.items()]
@@ -165,16 +207,39 @@ def sizing_panel(material="aluminium_6061", safety=1.5):
     >>> panel.result.table["gear"].tolist()[1]
     'CSG-25-160-2UH'
     """
-    structure = _inputs()[0]
+    return Panel(sizing_controls(sizing_inputs()[0], material, safety), compute=sizing_response, render=render_sizing,
+                 columns=3, title="size the paper arm's drives: change the design and watch the selection")
+
+
+def sizing_controls(structure, material="aluminium_6061", safety=1.5):
+    """The controls of :func:`sizing_panel`, keyed by :func:`sizing_response`'s arguments.
+
+    Parameters
+    ----------
+    structure : ledlib.sizing.structure.Structure
+        Its lengths of links 2 and 3 are the sliders' start, m.
+    material : str
+        A name of ``data/materials.csv``.
+    safety : float
+        The torque safety factor's start, >= 1.
+
+    Returns
+    -------
+    dict of str to ipywidgets.ValueWidget
+
+    Examples
+    --------
+    >>> controls = sizing_controls(sizing_inputs()[0])
+    >>> [c.description for c in controls.values()]  # doctest: +NORMALIZE_WHITESPACE
+    ['link material', 'l2 (m)', 'l3 (m)', 'payload (kg)', 'move time 7..9 (x time law)', 'torque safety factor']
+    """
     names = sorted(load_materials())
     if material not in names:
         raise LedlibError(f"sizing_panel: material {material!r} is not one of {', '.join(names)}")
-    controls = {"material": ipywidgets.Dropdown(options=names, value=material, description="link material",
-                                                style={"description_width": "initial"}),
-                "l2": slider("l2", structure.lengths_m[1], 0.30, 0.60, 0.01, "m"),
-                "l3": slider("l3", structure.lengths_m[2], 0.25, 0.55, 0.01, "m"),
-                "payload_kg": slider("payload", 0.0, 0.0, 5.0, 0.1, "kg"),
-                "move_time_factor": slider("move time 7..9 (x time law)", 1.0, 0.5, 3.0, 0.05),
-                "safety": slider("torque safety factor", safety, 1.0, 3.0, 0.05)}
-    return Panel(controls, compute=sizing_response, render=render_sizing, columns=3,
-                 title="size the paper arm's drives: change the design and watch the selection")
+    return {"material": ipywidgets.Dropdown(options=names, value=material, description="link material",
+                                            style={"description_width": "initial"}),
+            "l2": slider("l2", structure.lengths_m[1], 0.30, 0.60, 0.01, "m"),
+            "l3": slider("l3", structure.lengths_m[2], 0.25, 0.55, 0.01, "m"),
+            "payload_kg": slider("payload", 0.0, 0.0, 5.0, 0.1, "kg"),
+            "move_time_factor": slider("move time 7..9 (x time law)", 1.0, 0.5, 3.0, 0.05),
+            "safety": slider("torque safety factor", safety, 1.0, 3.0, 0.05)}

@@ -1,0 +1,382 @@
+"""The sizing web app of notebook 09, for ``voila``: an engineer sizes an arm's drives without code.
+
+A robot file and a catalog chosen from ``data/``, the design controls of notebook 08's panel
+(material, link lengths, payload, move time, safety factor), then the selection table, the
+torque–speed figure and two downloads: the selection as the CSV and the report as the HTML that
+``python -m ledlib size --csv ... --report ...`` writes (the same writers, :mod:`ledlib.sizing.report`).
+
+Three parts (STYLE.md point 7): **compute** :func:`ledlib.ui.sizing_panels.sizing_response` (the
+panel's, given the chosen files); **render** :func:`selection_html`, :func:`figure_html`,
+:func:`downloads_html` (HTML text); **app** :class:`SizingApp` (explicit controls wired to both,
+run once with the defaults). Its HTML keeps fixed hooks for a browser test: ``table.ledlib-selection``,
+``div.ledlib-figure img``, ``a[download="selection.csv"]``, ``a[download="sizing-report.html"]`` and
+``div.ledlib-status`` (one line: the mass loop's state, or why nothing could be sized).
+"""
+
+import asyncio
+import base64
+import html
+import io
+import shlex
+
+import ipywidgets
+import numpy as np
+
+from ..errors import LedlibError
+from ..files import DATA_DIR, read_toml
+from ..sizing.checks import CHECKS
+from ..sizing.command import DEFAULT_CATALOG, DEFAULT_ROBOT, DEFAULT_WORKCELL, report_inputs
+from ..sizing.report import figure_png, report_html, shown_path, write_csv
+from .sizing_panels import report_figures, sizing_controls, sizing_inputs, sizing_response
+
+_CHECK_NAMES = {key: what for key, what, _ in CHECKS}
+#: The selection table's columns: heading (with its unit), the CSV column, how a value is shown.
+SELECTION_COLUMNS = (
+    ("joint", "joint", "{:d}".format),
+    ("peak torque (N·m)", "peak_torque_Nm", "{:.3g}".format),
+    ("RMS torque (N·m)", "rms_torque_Nm", "{:.3g}".format),
+    ("peak speed (rad/s)", "peak_speed_rad_s", "{:.3g}".format),
+    ("gear", "gear", str),
+    ("gear ratio (–)", "gear_ratio", "{:g}".format),
+    ("motor", "motor", str),
+    ("drive mass (kg)", "drive_mass_kg", "{:.3g}".format),
+    ("tightest margin (%)", "tightest_margin", lambda margin: f"{100 * margin:.0f}"),
+    ("tightest check", "tightest_check", lambda key: _CHECK_NAMES.get(key, key)),
+)
+_STYLE = ("<style>.ledlib-scroll{overflow-x:auto}.ledlib-selection{border-collapse:collapse;margin:0.4em 0;"
+          "line-height:1.4}.ledlib-selection th,.ledlib-selection td{border:1px solid #bbb;padding:2px 8px;"
+          "text-align:right}.ledlib-selection td{white-space:nowrap}.ledlib-selection th{background:#eee}"
+          ".ledlib-selection td.name{text-align:left}.ledlib-selection td.check{white-space:normal;text-align:left}"
+          ".ledlib-figure img{max-width:100%}.ledlib-figure div{font-size:0.9em;color:#555}"
+          ".ledlib-downloads a{margin-right:2em;font-weight:bold}.ledlib-help,.ledlib-status{line-height:1.4}</style>")
+
+
+def robot_file_choices(folder=DATA_DIR / "robots"):
+    """The robot files of a folder as dropdown options: those without a ``[sizing]`` table say so.
+
+    Parameters
+    ----------
+    folder : pathlib.Path
+        Holds ``*.toml`` robot files.
+
+    Returns
+    -------
+    list of (str, str)
+        Label and path (``data/...`` for a file of the project, as ``--robot`` takes it).
+
+    Examples
+    --------
+    >>> robot_file_choices()
+    [('paper_arm.toml', 'data/robots/paper_arm.toml'), ('puma560.toml (no [sizing] table)', 'data/robots/puma560.toml')]
+    """
+    choices = []
+    for path in sorted(folder.glob("*.toml")):
+        try:
+            doc, _ = read_toml(path)
+            label = path.name if "sizing" in doc else f"{path.name} (no [sizing] table)"
+        except LedlibError:
+            label = f"{path.name} (unreadable)"
+        choices.append((label, shown_path(path)))
+    return choices
+
+
+def catalog_choices(folder=DATA_DIR / "actuators"):
+    """The catalog folders as dropdown options: the folder itself and each subfolder holding CSV files.
+
+    ``python -m ledlib size --catalog`` loads every CSV of one folder (gear and motor tables).
+
+    Examples
+    --------
+    >>> catalog_choices()
+    [('data/actuators (3 CSV files)', 'data/actuators')]
+    """
+    folders = [path for path in (folder, *sorted(folder.iterdir())) if path.is_dir() and any(path.glob("*.csv"))]
+    return [(f"{shown_path(path)} ({len(list(path.glob('*.csv')))} CSV files)", shown_path(path)) for path in folders]
+
+
+def selection_html(table):
+    """The selection as ``<table class="ledlib-selection">``, one row per joint, units in the headings.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        :func:`ledlib.sizing.report.selection_table` (a joint without a feasible pair has no gear).
+
+    Examples
+    --------
+    >>> page = selection_html(sizing_response("aluminium_6061", 0.40, 0.35).table)
+    >>> '<table class="ledlib-selection">' in page, page.count("<tr>"), "CSG-20-160-2UH" in page
+    (True, 5, True)
+    """
+    def cell(value, show, heading):
+        shown = "–" if isinstance(value, float) and np.isnan(value) else show(value)
+        if heading == "gear" and not value:
+            shown = "no feasible pair"
+        kind = {"gear": ' class="name"', "motor": ' class="name"', "tightest check": ' class="check"'}.get(heading, "")
+        return f"<td{kind}>{html.escape(shown)}</td>"
+
+    head = "".join(f"<th>{html.escape(heading)}</th>" for heading, _, _ in SELECTION_COLUMNS)
+    rows = "".join("<tr>" + "".join(cell(row[column], show, heading) for heading, column, show in SELECTION_COLUMNS)
+                   + "</tr>" for _, row in table.iterrows())
+    return (f'<div class="ledlib-scroll"><table class="ledlib-selection"><thead><tr>{head}</tr></thead>'
+            f'<tbody>{rows}</tbody></table></div>')
+
+
+def figure_html(figure, caption):
+    """A matplotlib figure as ``<div class="ledlib-figure"><img src="data:image/png;base64,...">``.
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> figure_html(Figure(figsize=(1, 1)), "empty")[:75]
+    '<div class="ledlib-figure"><img alt="empty" src="data:image/png;base64,iVBO'
+    """
+    return (f'<div class="ledlib-figure"><img alt="{html.escape(caption)}" src="data:image/png;base64,'
+            f'{figure_png(figure)}"><div>{html.escape(caption)}</div></div>')
+
+
+def downloads_html(csv_text, report_page):
+    """The two download links: the selection (CSV) and the report (HTML), as base64 ``data:`` URIs.
+
+    Examples
+    --------
+    >>> downloads_html("joint\\n1\\n", "<!DOCTYPE html>")  # doctest: +ELLIPSIS
+    '<div class="ledlib-downloads"><a download="selection.csv" href="data:text/csv;base64,am9pbnQKMQo=">...'
+    """
+    def uri(kind, text):
+        return f"data:{kind};base64,{base64.b64encode(text.encode('utf-8')).decode('ascii')}"
+
+    return (f'<div class="ledlib-downloads"><a download="selection.csv" href="{uri("text/csv", csv_text)}">'
+            f'Download selection (CSV)</a><a download="sizing-report.html" href="{uri("text/html", report_page)}">'
+            f'Download report (HTML)</a></div>')
+
+
+def size_command(values, file_lengths_m):
+    """The ``python -m ledlib size`` line that writes the same CSV and report, or None if it has no options for them.
+
+    Parameters
+    ----------
+    values : dict
+        The app's values: :func:`sizing_response`'s arguments.
+    file_lengths_m : sequence of float
+        The robot file's link lengths, m: the command cannot change them.
+
+    Returns
+    -------
+    str or None
+        None when l2, l3 differ from the file's or the move time is not the time law's (factor 1).
+
+    Examples
+    --------
+    >>> values = dict(robot_file="data/robots/paper_arm.toml", catalog="data/actuators", material="steel",
+    ...               l2=0.40, l3=0.35, payload_kg=2.0, move_time_factor=1.0, safety=1.5)
+    >>> size_command(values, (0.2, 0.40, 0.35, 0.1))  # doctest: +NORMALIZE_WHITESPACE
+    'python -m ledlib size --robot data/robots/paper_arm.toml --catalog data/actuators --material steel --payload 2
+     --safety 1.5 --csv selection.csv --report sizing-report.html'
+    >>> size_command(dict(values, move_time_factor=1.2), (0.2, 0.40, 0.35, 0.1)) is None
+    True
+    """
+    if values["move_time_factor"] != 1 or not np.allclose([values["l2"], values["l3"]], file_lengths_m[1:3]):
+        return None
+    return shlex.join(["python", "-m", "ledlib", "size", "--robot", values["robot_file"], "--catalog",
+                       values["catalog"], "--material", values["material"], "--payload", f"{values['payload_kg']:g}",
+                       "--safety", f"{values['safety']:g}", "--csv", "selection.csv", "--report",
+                       "sizing-report.html"])
+
+
+class SizingApp(ipywidgets.VBox):
+    """The app: file choices and design controls above, the status line, selection, figure and downloads below.
+
+    Every change re-sizes (a few seconds, with a progress bar: sizing, figures and report, the
+    figure shown) and replaces the table, the figure and both downloads; a change of robot file
+    first sets the lengths and the material to the file's. Use :func:`sizing_app` to build one.
+
+    Parameters
+    ----------
+    controls : dict of str to ipywidgets.ValueWidget
+        :func:`sizing_response`'s arguments → their controls (``robot_file`` and ``catalog`` first).
+    settle_s : float
+        In a kernel, how long a change waits for the next before the sizing runs, s.
+
+    Attributes
+    ----------
+    controls : dict of str to ipywidgets.ValueWidget
+        As given.
+    status, selection, figure, downloads, command : ipywidgets.HTML
+        The status line, ``table.ledlib-selection``, ``div.ledlib-figure``, the two links, the command line.
+    progress : ipywidgets.IntProgress
+        Steps done of the current update (hidden when idle).
+    response : SizingResponse
+        The last sizing.
+    csv_text, report_page : str
+        What the downloads hold ("" when nothing could be sized).
+    """
+
+    def __init__(self, controls, settle_s=0.3):
+        self.controls = controls
+        self.status, self.selection, self.figure, self.downloads, self.command = (ipywidgets.HTML() for _ in range(5))
+        self.progress = ipywidgets.IntProgress(min=0, max=3, description="updating (step)",
+                                               style={"description_width": "initial"})
+        self.response, self.csv_text, self.report_page = None, "", ""
+        self.settle_s, self._holding, self._pending = settle_s, False, None
+        files = ipywidgets.HBox([controls["robot_file"], controls["catalog"]])
+        design = [controls[name] for name in controls if name not in ("robot_file", "catalog")]
+        grid = ipywidgets.HBox([ipywidgets.VBox(design[k:k + 3]) for k in range(0, len(design), 3)])
+        head = ipywidgets.HTML(_STYLE + '<p class="ledlib-help">Choose a robot file and a catalog, then the design '
+                               "(l2, l3: upper-arm and forearm lengths; move time of the route's part 7 → 9 as a "
+                               "multiple of the workcell's time law). Per joint the lightest motor + gear pair passing "
+                               "every check follows; margin = limit / required − 1.</p>")
+        for control in design:
+            control.layout.width = "30em"
+        super().__init__([head, files, grid, self.progress, self.status, self.selection, self.downloads, self.command,
+                          self.figure])
+        controls["robot_file"].observe(self._robot_chosen, names="value")
+        for name, control in controls.items():
+            if name != "robot_file":
+                control.observe(self._changed, names="value")
+        self.refresh()
+
+    def values(self):
+        """The controls' values, ``{name: value}``: :func:`sizing_response`'s arguments (units in the labels)."""
+        return {name: control.value for name, control in self.controls.items()}
+
+    def _robot_chosen(self, change):
+        """Set the lengths and the material to the new robot file's, then size once."""
+        try:
+            structure = sizing_inputs(change["new"], self.controls["catalog"].value)[0]
+        except LedlibError:
+            structure = None  # refresh() shows why, in one line
+        if structure is not None:
+            self._holding = True
+            try:
+                for name, length in (("l2", structure.lengths_m[1]), ("l3", structure.lengths_m[2])):
+                    control = self.controls[name]
+                    control.max, control.min = max(control.max, length), min(control.min, length)
+                    control.value = length
+                if structure.material.name in self.controls["material"].options:
+                    self.controls["material"].value = structure.material.name
+            finally:
+                self._holding = False
+        self._changed()
+
+    def _step(self, done, what):
+        self.progress.value, self.progress.description = done, f"{what} (step {done + 1} of 3)"
+        self.progress.layout.visibility = "visible"
+
+    def _changed(self, change=None):
+        """A value changed: size once the changes settle (a burst of arrow keys is sized once, with its last values).
+
+        In a kernel the sizing waits :attr:`settle_s` for the next change; without an event loop
+        (plain Python, pytest) it runs at once.
+        """
+        if self._holding:
+            return
+        try:
+            loop = asyncio.get_running_loop()
+        except RuntimeError:
+            self.refresh()
+            return
+        if self._pending is not None:
+            self._pending.cancel()
+        self._step(0, "sizing")
+        self._pending = loop.call_later(self.settle_s, self.refresh)
+
+    def refresh(self):
+        """Size with the current values and replace the status, table, figure and downloads."""
+        self._pending = None
+        values = self.values()
+        self.downloads.value, self.command.value = "<i>preparing the downloads…</i>", ""
+        self._step(0, "sizing")
+        self.response = sizing_response(**values)
+        if self.response.error:
+            self._show_message(f"cannot size: {self.response.error}")
+            return
+        result = self.response.result
+        problems = [s.reason or f"joint {s.joint}: no feasible pair" for s in result.selections if not s.feasible]
+        self._set_status("no feasible selection: " + "; ".join(problems) if problems else result.status,
+                         warn=bool(problems))
+        self.selection.value = selection_html(self.response.table)
+        self._step(1, "drawing the figures and writing the report")
+        figures = report_figures(result)
+        self._write_downloads(values, result, figures)  # first: each figure drawn once, as the command draws it
+        self._step(2, "showing the figure")
+        caption, torque_speed = figures[0]
+        self.figure.value = figure_html(torque_speed, caption)
+        self.progress.layout.visibility = "hidden"
+
+    def _write_downloads(self, values, result, figures):
+        """The CSV and the report as ``python -m ledlib size`` writes them, their links, the command line."""
+        structure, catalog, _ = sizing_inputs(values["robot_file"], values["catalog"])
+        inputs = report_inputs(values["robot_file"], [c.cycle for c in result.cycle_requirements], DEFAULT_WORKCELL,
+                               values["catalog"], catalog, values["material"], values["payload_kg"], values["safety"])
+        line = size_command(values, structure.lengths_m)
+        if line is None:  # what the command line cannot set, stated in the report
+            inputs |= {"link lengths": f"l2 {values['l2']:g} m, l3 {values['l3']:g} m",
+                       "move time 7..9": f"{values['move_time_factor']:g} x the workcell's time law"}
+        self.csv_text = write_csv(result, io.StringIO()).getvalue()
+        self.report_page = report_html(result, figures, inputs)
+        self.downloads.value = downloads_html(self.csv_text, self.report_page)
+        words = " ".join(f'<span style="white-space:nowrap">{html.escape(shlex.quote(word))}</span>'
+                         for word in shlex.split(line or ""))  # wrapped between words only
+        self.command.value = (f'<p class="ledlib-help">The same CSV and report from the command line: <code>{words}'
+                              "</code></p>" if line else
+                              '<p class="ledlib-help">No command line writes these: <code>python -m ledlib size</code> '
+                              "has no option for link lengths or a move-time factor (the report lists them).</p>")
+
+    def _set_status(self, line, warn):
+        color = "#b00" if warn else "#060"
+        self.status.value = f'<div class="ledlib-status" style="color:{color}">{html.escape(line)}</div>'
+
+    def _show_message(self, line):
+        """A state with nothing to show: one line, and no table, figure or downloads."""
+        self._set_status(line.replace("\n", " "), warn=True)
+        self.selection.value = self.figure.value = self.downloads.value = self.command.value = ""
+        self.csv_text = self.report_page = ""
+        self.progress.layout.visibility = "hidden"
+
+    def _repr_mimebundle_(self, **kwargs):
+        """The widget view, and for a reader without the widget (GitHub) a line saying how to serve it."""
+        data = super()._repr_mimebundle_(**kwargs) or {}
+        data["text/plain"] = "sizing app (serve it: voila notebooks/09-sizing-app.ipynb)"
+        return data
+
+
+def sizing_app(robot_file=DEFAULT_ROBOT, catalog=DEFAULT_CATALOG, robots_folder=DATA_DIR / "robots",
+               catalogs_folder=DATA_DIR / "actuators"):
+    """The sizing app: end a notebook cell with it (voila serves the notebook as a page without code).
+
+    Parameters
+    ----------
+    robot_file : str
+        The robot file chosen at the start, one of :func:`robot_file_choices` (``data/robots/...``).
+    catalog : str
+        The catalog folder chosen at the start, one of :func:`catalog_choices`.
+    robots_folder, catalogs_folder : pathlib.Path
+        Where the choices come from.
+
+    Returns
+    -------
+    SizingApp
+
+    Examples
+    --------
+    >>> app = sizing_app()
+    >>> app.controls["robot_file"].description, app.controls["catalog"].description
+    ('robot file', 'catalog')
+    >>> app.response.table["gear"].tolist()[1], app.csv_text.splitlines()[0][:22]
+    ('CSG-20-160-2UH', 'joint,peak_torque_Nm,r')
+    """
+    files = {"robot_file": ("robot file", robot_file_choices(robots_folder), robot_file),
+             "catalog": ("catalog", catalog_choices(catalogs_folder), catalog)}
+    choosers = {}
+    for name, (description, options, value) in files.items():
+        if value not in [path for _, path in options]:
+            raise LedlibError(f"sizing_app: {name} {value!r} is not one of {', '.join(p for _, p in options)}")
+        choosers[name] = ipywidgets.Dropdown(options=options, value=value, description=description,
+                                             style={"description_width": "initial"},
+                                             layout=ipywidgets.Layout(width="24em"))
+    try:
+        structure = sizing_inputs(robot_file, catalog)[0]
+    except LedlibError as err:
+        raise LedlibError(f"sizing_app: {err}") from None
+    return SizingApp(choosers | sizing_controls(structure, structure.material.name))

@@ -1,0 +1,253 @@
+"""The sizing app of notebook 09, headless: the page's contract, its updates, its downloads against ``ledlib size``.
+
+The widgets are found by walking the app's children, as a browser finds the page's elements, and the
+HTML is read for the classes and links a browser test looks for.
+"""
+
+import argparse
+import asyncio
+import base64
+import html
+import io
+import re
+from html.parser import HTMLParser
+
+import ipywidgets
+import pandas as pd
+import pytest
+
+from ledlib import LedlibError
+from ledlib.files import DATA_DIR
+from ledlib.sizing import command
+from ledlib.sizing.report import CSV_COLUMNS
+from ledlib.ui.sizing_app import sizing_app
+from ledlib.ui.sizing_panels import report_figures, sizing_response
+
+LINK = re.compile(r'<a download="(?P<name>[^"]+)" href="data:(?P<kind>[^;"]+);base64,(?P<data>[^"]+)">'
+                  r'(?P<text>[^<]+)</a>')
+FIGURE = re.compile(r'<div class="ledlib-figure"><img [^>]*src="data:image/png;base64,(?P<png>[^"]+)"')
+
+
+def widgets(root):
+    """Every widget of the app, depth first."""
+    yield root
+    for child in getattr(root, "children", ()):
+        yield from widgets(child)
+
+
+def control(app, kind, starts_with):
+    [found] = [w for w in widgets(app) if isinstance(w, kind) and w.description.startswith(starts_with)]
+    return found
+
+
+def page(app):
+    """The HTML of every HTML widget, in order: what the browser shows."""
+    return "".join(w.value for w in widgets(app) if isinstance(w, ipywidgets.HTML))
+
+
+def downloads(app):
+    """``{file name: (mime type, decoded text, link text)}`` of the page's download links."""
+    return {m["name"]: (m["kind"], base64.b64decode(m["data"]).decode("utf-8"), m["text"])
+            for m in LINK.finditer(page(app))}
+
+
+def text_of(value):
+    """An HTML widget's text, as the reader sees it (tags dropped, entities read)."""
+    return html.unescape(re.sub("<[^>]+>", "", value))
+
+
+def status_line(app):
+    [status] = re.findall(r'<div class="ledlib-status"[^>]*>(.*?)</div>', page(app), flags=re.S)
+    return html.unescape(status)
+
+
+class _Tables(HTMLParser):
+    """The cells of every ``<table class="ledlib-selection">``, row by row (no lxml needed)."""
+
+    def __init__(self):
+        super().__init__()
+        self.tables, self.cell = [], None
+
+    def handle_starttag(self, tag, attrs):
+        if tag == "table" and ("class", "ledlib-selection") in attrs:
+            self.tables.append([])
+        elif tag == "tr" and self.tables:
+            self.tables[-1].append([])
+        elif tag in ("td", "th") and self.tables:
+            self.cell = ""
+
+    def handle_data(self, data):
+        if self.cell is not None:
+            self.cell += data
+
+    def handle_endtag(self, tag):
+        if tag in ("td", "th") and self.cell is not None:
+            self.tables[-1][-1].append(self.cell)
+            self.cell = None
+        elif tag == "table":
+            self.cell = None
+
+
+def selection(app):
+    """The selection table as the page shows it (numbers where the cells are numbers)."""
+    parser = _Tables()
+    parser.feed(page(app))
+    [(head, *rows)] = parser.tables
+    table = pd.DataFrame(rows, columns=head)
+    return table.apply(lambda column: pd.to_numeric(column, errors="coerce") if column.name not in
+                       ("gear", "motor", "tightest check") else column)
+
+
+def run_size_command(tmp_path, *argv):
+    """``python -m ledlib size ... --csv --report`` through the command's own code; the CSV and the report's text."""
+    parser = argparse.ArgumentParser()
+    command.add_arguments(parser)
+    csv, report = tmp_path / "size.csv", tmp_path / "size.html"
+    args = parser.parse_args([*argv, "--csv", str(csv), "--report", str(report)])
+    assert command.run(args, figures=report_figures) == 0
+    return csv.read_text(encoding="utf-8"), report.read_text(encoding="utf-8")
+
+
+@pytest.fixture(scope="module")
+def default_app():
+    """The app as it opens (read, never changed, by the tests that use it)."""
+    return sizing_app()
+
+
+def test_the_page_has_the_file_choices_with_the_ones_it_cannot_size_labelled(default_app):
+    robots = control(default_app, ipywidgets.Dropdown, "robot file")
+    assert robots.description == "robot file" and robots.value == "data/robots/paper_arm.toml"
+    assert dict(robots.options) == {"paper_arm.toml": "data/robots/paper_arm.toml",
+                                    "puma560.toml (no [sizing] table)": "data/robots/puma560.toml"}
+    catalogs = control(default_app, ipywidgets.Dropdown, "catalog")
+    assert catalogs.description == "catalog" and [value for _, value in catalogs.options] == ["data/actuators"]
+
+
+def test_the_page_has_sliders_with_units(default_app):
+    sliders = {w.description: w for w in widgets(default_app) if isinstance(w, ipywidgets.FloatSlider)}
+    assert set(sliders) == {"payload (kg)", "move time 7..9 (x time law)", "l2 (m)", "l3 (m)", "torque safety factor"}
+    assert not any(s.continuous_update for s in sliders.values())
+    assert control(default_app, ipywidgets.Dropdown, "link material").value == "aluminium_6061"
+
+
+def test_the_page_shows_the_selection_table_the_figure_and_two_downloads(default_app):
+    assert '<table class="ledlib-selection">' in page(default_app)
+    table = selection(default_app)
+    assert {"joint", "gear", "motor", "tightest margin (%)"} <= set(table.columns)
+    assert table["joint"].tolist() == [1, 2, 3, 4] and table["gear"].tolist()[1] == "CSG-20-160-2UH"
+    [png] = FIGURE.findall(page(default_app))
+    assert base64.b64decode(png)[:8] == b"\x89PNG\r\n\x1a\n"
+    links = downloads(default_app)
+    assert {name: (kind, text) for name, (kind, _, text) in links.items()} == {
+        "selection.csv": ("text/csv", "Download selection (CSV)"),
+        "sizing-report.html": ("text/html", "Download report (HTML)")}
+    assert status_line(default_app).startswith("converged in 3 rounds")
+
+
+def test_the_csv_download_has_the_size_commands_columns_one_row_per_joint(default_app):
+    _, text, _ = downloads(default_app)["selection.csv"]
+    table = pd.read_csv(io.StringIO(text))
+    assert tuple(table.columns) == CSV_COLUMNS
+    assert table["joint"].tolist() == [1, 2, 3, 4] and table["feasible"].all()
+
+
+def test_the_report_download_is_the_html_report(default_app):
+    _, text, _ = downloads(default_app)["sizing-report.html"]
+    assert text.startswith("<!DOCTYPE html>") and text.rstrip().endswith("</html>")
+    assert "<h2>Selected drives</h2>" in text and "CSG-20-160-2UH" in text
+    assert text.count('<img alt="') == 4 and "<script" not in text
+
+
+def test_changing_the_payload_redraws_the_table_and_the_figure():
+    app = sizing_app()
+    before_table, [before_png] = selection(app), FIGURE.findall(page(app))
+    before_csv = downloads(app)["selection.csv"][1]
+    control(app, ipywidgets.FloatSlider, "payload").value = 5.0
+    after_table, [after_png] = selection(app), FIGURE.findall(page(app))
+    assert after_png != before_png
+    assert after_table["peak torque (N·m)"].iloc[1] > before_table["peak torque (N·m)"].iloc[1] + 10  # 5 kg at 0.9 m
+    assert pd.read_csv(io.StringIO(downloads(app)["selection.csv"][1]))["peak_torque_Nm"].iloc[1] > \
+        pd.read_csv(io.StringIO(before_csv))["peak_torque_Nm"].iloc[1] + 10
+    assert app.progress.layout.visibility == "hidden"  # the update finished
+
+
+def test_the_downloads_are_what_the_size_command_writes_for_the_same_inputs(tmp_path):
+    app = sizing_app()
+    control(app, ipywidgets.Dropdown, "link material").value = "steel"
+    control(app, ipywidgets.FloatSlider, "payload").value = 2.0
+    control(app, ipywidgets.FloatSlider, "torque safety factor").value = 2.0
+    argv = ["--robot", "data/robots/paper_arm.toml", "--catalog", "data/actuators", "--material", "steel",
+            "--payload", "2", "--safety", "2"]
+    csv, report = run_size_command(tmp_path, *argv)
+    links = downloads(app)
+    assert links["selection.csv"][1] == csv
+    assert links["sizing-report.html"][1] == report
+    assert " ".join(argv) in text_of(app.command.value)  # the page names the command that writes them
+
+
+def test_a_robot_file_without_sizing_table_gives_one_line_and_nothing_to_download():
+    app = sizing_app()
+    control(app, ipywidgets.Dropdown, "robot file").value = "data/robots/puma560.toml"
+    line = status_line(app)
+    assert line.startswith("cannot size: data/robots/puma560.toml has no [sizing] table") and "\n" not in line
+    assert "Traceback" not in page(app)
+    assert '<table class="ledlib-selection">' not in page(app) and '<div class="ledlib-figure">' not in page(app)
+    assert downloads(app) == {} and app.csv_text == app.report_page == ""
+    control(app, ipywidgets.Dropdown, "robot file").value = "data/robots/paper_arm.toml"
+    assert selection(app)["gear"].tolist()[1] == "CSG-20-160-2UH" and set(downloads(app)) == {
+        "selection.csv", "sizing-report.html"}
+
+
+def test_no_feasible_selection_is_one_line_and_what_the_command_cannot_set_is_in_the_report():
+    app = sizing_app()
+    for name, value in (("payload", 5.0), ("torque safety factor", 3.0), ("move time", 0.5)):
+        control(app, ipywidgets.FloatSlider, name).value = value
+    line = status_line(app)
+    assert line.startswith("no feasible selection: no catalog pair can do joint 2") and "\n" not in line
+    assert selection(app)["gear"].tolist()[1] == "no feasible pair"
+    csv = pd.read_csv(io.StringIO(downloads(app)["selection.csv"][1]))
+    assert csv["feasible"].tolist() == [True, False, True, True]
+    assert "<b>move time 7..9</b>: 0.5 x the workcell&#x27;s time law" in downloads(app)["sizing-report.html"][1]
+    assert "No command line writes these" in text_of(app.command.value)
+
+
+def test_choosing_another_robot_file_takes_its_lengths_and_an_unreadable_one_is_one_line(tmp_path):
+    text = (DATA_DIR / "robots" / "paper_arm.toml").read_text(encoding="utf-8")
+    assert text.count("length_m = 0.35\n") == 1
+    (tmp_path / "a_paper_arm.toml").write_text(text, encoding="utf-8")
+    (tmp_path / "b_longer_forearm.toml").write_text(text.replace("length_m = 0.35\n", "length_m = 0.38\n"),
+                                                    encoding="utf-8")
+    (tmp_path / "c_broken.toml").write_text("[links\n", encoding="utf-8")
+    app = sizing_app(robot_file=str(tmp_path / "a_paper_arm.toml"), robots_folder=tmp_path)
+    robots = control(app, ipywidgets.Dropdown, "robot file")
+    assert [label for label, _ in robots.options] == ["a_paper_arm.toml", "b_longer_forearm.toml",
+                                                      "c_broken.toml (unreadable)"]
+    robots.value = str(tmp_path / "b_longer_forearm.toml")
+    assert control(app, ipywidgets.FloatSlider, "l3").value == 0.38 and status_line(app).startswith("converged")
+    assert "python -m ledlib size --robot" in text_of(app.command.value)  # the file's lengths: the command can
+    robots.value = str(tmp_path / "c_broken.toml")
+    line = status_line(app)
+    assert line.startswith("cannot size: ") and "not valid TOML" in line and "\n" not in line
+
+
+def test_a_start_file_that_is_not_among_the_choices_is_refused():
+    with pytest.raises(LedlibError, match=r"robot_file 'robots/nope\.toml' is not one of data/robots/paper_arm"):
+        sizing_app(robot_file="robots/nope.toml")
+
+
+def test_in_a_kernel_a_burst_of_changes_is_sized_once_with_its_last_value():
+    app = sizing_app()
+    payload, sized = control(app, ipywidgets.FloatSlider, "payload"), []
+    refresh = app.refresh
+    app.refresh = lambda: (sized.append(payload.value), refresh())
+
+    async def burst():  # a kernel's event loop: the changes arrive, then the sizing waits settle_s
+        for value in (1.0, 2.0, 3.0):
+            payload.value = value
+        await asyncio.sleep(app.settle_s + 0.1)
+
+    asyncio.run(burst())
+    assert sized == [3.0]
+    expected = sizing_response("aluminium_6061", 0.40, 0.35, payload_kg=3.0).table["peak_torque_Nm"]
+    assert selection(app)["peak torque (N·m)"].tolist() == [float(f"{x:.3g}") for x in expected]
+    assert app.progress.layout.visibility == "hidden"
