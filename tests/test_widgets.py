@@ -247,4 +247,18 @@ def test_titles_fixed_at_the_top_are_where_matplotlib_would_place_them(build):
     for ax in fig.axes:
         ax.set_title(ax.get_title())  # automatic again: searched for at every draw
         ax.set_subplotspec(ax.get_subplotspec())  # laid out from the start, as the first time
+    fig.set_layout_engine("constrained")  # a figure whose layout was kept is laid out again too
     assert np.abs(_pixels(fig) - fixed).max() <= 2
+
+
+def test_arm_panel_keeps_its_scale_whatever_the_pose():
+    """Issue: fixed axis limits, so a change of angle moves the arm, not the axes (±reach, m)."""
+    panel = kinematics_panels.joint_angles_panel()
+    fig = panel.figures[0]
+    limits = [(ax.get_xlim(), ax.get_ylim()) for ax in fig.axes]
+    reach = kinematics_panels.reach_m(paper_arm())
+    assert all(np.isclose(x[1], 1.05 * reach) and np.isclose(y[1], 1.05 * reach) for x, y in limits)
+    before = fig.axes[0].lines[0].get_xydata().copy()
+    panel.controls["q2"].value = -80.0
+    assert panel.figures[0] is fig and [(ax.get_xlim(), ax.get_ylim()) for ax in fig.axes] == limits
+    assert not np.allclose(fig.axes[0].lines[0].get_xydata(), before)  # the arm moved in the fixed axes

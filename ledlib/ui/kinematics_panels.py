@@ -85,24 +85,45 @@ def joint_angles_panel(robot=None, q_deg=(0.0, 30.0, -60.0, 30.0), views=("side"
     def render(result):
         frames, tool = result
         x, y, z = (0.0 if abs(v) < 5e-4 else v for v in tool)
-        if drawn:  # the same figure, the arm moved in it (faster than a new one)
+        if drawn:  # the same figure and limits, the arm moved in it (faster than a new one)
             for arm in drawn["arms"]:
                 move_arm(arm, frames)
-                # the layout starts again where a new figure's does: the pose, not the last layout, sets it
-                arm.links.axes.set_subplotspec(arm.links.axes.get_subplotspec())
         else:
-            drawn["fig"], drawn["arms"] = _arm_figure(frames, views)
+            drawn["fig"], drawn["arms"] = _arm_figure(frames, views, reach_m(robot))
         return f"tool at x = {x:.3f} m, y = {y:.3f} m, z = {z:.3f} m", [drawn["fig"]]
 
     return Panel(controls, compute, render, columns=min(2, len(names)), title="joint angles")
 
 
-def _arm_figure(frames, views):
-    """The panel's figure, one drawing of the pose per view, and the artists of each drawing."""
+def reach_m(robot):
+    """A bound on how far any frame origin can be from the base origin, m: Σ (|a_i| + |d_i|).
+
+    Examples
+    --------
+    >>> round(reach_m(paper_arm()), 3)   # column 0.4 m, then 0.4 + 0.35 + 0.15 m of arm
+    1.3
+    """
+    return float(sum(abs(link.a) + abs(link.d) for link in robot.links))
+
+
+def _arm_figure(frames, views, reach):
+    """The panel's figure, one drawing of the pose per view, and the artists of each drawing.
+
+    Every 2-D view shows ±``reach`` (m) on both axes, whatever the pose, so a change of angle
+    is a change of the drawing, not of the scale; with the limits fixed the layout cannot change
+    either, so it is computed once and kept (a redraw without the layout pass is about twice as
+    fast). The 3-D view keeps :func:`ledlib.draw_arm`'s ±reach of the pose.
+    """
     fig, axes = _figure(len(views), 4.2 * len(views), 3.8, [("3d" if v == "3d" else None) for v in views])
     arms = []
     for ax, view in zip(axes, views, strict=True):
         arms.append(draw_arm_pose(ax, frames, view=view))
         if view != "3d":
             _title_at_top(ax)
+            ax.set_xlim(-1.05 * reach, 1.05 * reach)
+            ax.set_ylim(-1.05 * reach, 1.05 * reach)
+            ax.set_aspect("equal", adjustable="box")   # both limits fixed: the box keeps the scale true
+    if "3d" not in views:
+        fig.draw_without_rendering()
+        fig.set_layout_engine("none")
     return fig, arms
