@@ -207,22 +207,25 @@ def test_coefficients_panel_updates_its_figure_as_the_payload_and_a_mass_change(
     before = panel.result
     panel.controls["payload"].value = 4.0
     assert panel.figures[0] is fig
-    ax_d, ax_h, ax_c = fig.axes
-    gravity = [bar.get_height() for bar in ax_c.patches]
+    ax_d, ax_h, ax_c = fig.axes[:3]
+    gravity = [bar.get_height() for bar in ax_c.patches[:4]]   # then the defaults' outlines
     reach = tool_closed_form(q)[:2] @ [np.cos(q[0]), np.sin(q[0])]  # horizontal tool distance from joint 1's axis
     assert gravity[1] - before["C"][1] == pytest.approx(4.0 * 9.81 * reach, rel=1e-9)  # C2 carries m g r more
     np.testing.assert_allclose(gravity, panel.result["C"])
     np.testing.assert_allclose([text.get_position()[1] for text in ax_c.texts], gravity, atol=1e-9)  # on the bars
-    np.testing.assert_allclose([bar.get_height() for bar in ax_h.patches], panel.result["h"])
+    np.testing.assert_allclose([bar.get_height() for bar in ax_h.patches[:4]], panel.result["h"])
     (image,) = ax_d.get_images()
     np.testing.assert_allclose(image.get_array(), panel.result["D"])
-    assert image.get_clim() == (-np.abs(panel.result["D"]).max(), np.abs(panel.result["D"]).max())
+    assert image.get_clim() == (-np.abs(before["D"]).max(), np.abs(before["D"]).max())  # the defaults' scale
     panel.controls["m3"].value = 12.0
     values = {name: control.value for name, control in panel.controls.items()}
     fresh = coefficient_panels.coefficients_panel(q, qd, masses=[values[f"m{j}"] for j in range(1, 5)],
                                                   lengths=[values[f"l{j}"] for j in range(1, 5)],
                                                   payload=values["payload"]).figures[0]
-    assert np.abs(_pixels(fig) - _pixels(fresh)).max() <= 2  # bars, numbers and y limits as a new figure's
+    for mine, new in zip(fig.axes[1:3], fresh.axes[1:3], strict=True):  # bars and numbers as a new figure's
+        heights = [[bar.get_height() for bar in ax.patches[:4]] for ax in (mine, new)]
+        np.testing.assert_allclose(*heights)
+        assert [t.get_text() for t in mine.texts] == [t.get_text() for t in new.texts]
 
 
 def test_png_draws_the_figure_as_savefig_does_and_keeps_its_dpi():
@@ -262,3 +265,18 @@ def test_arm_panel_keeps_its_scale_whatever_the_pose():
     panel.controls["q2"].value = -80.0
     assert panel.figures[0] is fig and [(ax.get_xlim(), ax.get_ylim()) for ax in fig.axes] == limits
     assert not np.allclose(fig.axes[0].lines[0].get_xydata(), before)  # the arm moved in the fixed axes
+
+
+def test_coefficient_panel_keeps_the_defaults_as_reference():
+    """Issue: a payload change must be visible: D's colour scale stays, h and C keep the default bars as outlines."""
+    panel = coefficient_panels.coefficients_panel(np.radians([30.0, 40.0, -70.0, 20.0]), np.ones(4))
+    fig = panel.figures[0]
+    ax_d, _, ax_c = fig.axes[:3]
+    clim = ax_d.images[0].get_clim()
+    default_c = np.array([patch.get_height() for patch in ax_c.patches[4:]])   # the dashed outlines
+    panel.controls["payload"].value = 3.0
+    assert ax_d.images[0].get_clim() == clim
+    np.testing.assert_allclose([patch.get_height() for patch in ax_c.patches[4:]], default_c)
+    grown = np.array([patch.get_height() for patch in ax_c.patches[:4]])
+    np.testing.assert_allclose(grown, panel.result["C"])
+    assert grown[1] > default_c[1] + 10   # joint 2 carries 3 kg at 0.9 m: about 26 N·m more than its outline

@@ -86,7 +86,7 @@ def coefficients_panel(q, qd, masses=None, lengths=None, payload=0.0):
                     f"h (N·m)   = {np.round(result['h'], 4) + 0.0}\n"
                     f"C (N·m)   = {np.round(result['C'], 4) + 0.0}   (C is gravity in the paper's notation)")
         if drawn:  # the same figure, its colours, bars and numbers updated (faster than a new one)
-            update_matrix(drawn["D"], result["D"])
+            update_matrix(drawn["D"], result["D"], limit=drawn["D limit"])
             update_vector(drawn["h"], result["h"])
             update_vector(drawn["C"], result["C"])
         else:
@@ -97,13 +97,24 @@ def coefficients_panel(q, qd, masses=None, lengths=None, payload=0.0):
 
 
 def _figure_coefficients(result):
-    """The panel's figure of D, h and C, and what is drawn for each (``"fig"``, ``"D"``, ``"h"``, ``"C"``)."""
+    """The panel's figure of D, h and C, and what is drawn for each (``"fig"``, ``"D"``, ``"h"``, ``"C"``).
+
+    The first result (the panel's defaults) stays as the reference: D's colour scale is fixed
+    at its largest entry (``"D limit"``, kg·m²; a darker cell is larger than any default
+    entry), and h and C keep its bars as dashed outlines behind the new ones, so a change of
+    mass or payload shows as bars growing past their outlines, not as tick labels moving.
+    """
     fig, (ax_d, ax_h, ax_c) = _figure(3, 11.0, 3.4)
-    drawn = {"fig": fig, "D": show_matrix(ax_d, result["D"], title="D(q)", unit="kg·m²"),
+    limit = float(np.abs(result["D"]).max()) or 1.0
+    drawn = {"fig": fig, "D limit": limit,
+             "D": show_matrix(ax_d, result["D"], title="D(q)", unit="kg·m²", limit=limit),
              "h": show_vector(ax_h, result["h"], title="h(q, q̇) Coriolis + centrifugal", unit="N·m", color="C1"),
              "C": show_vector(ax_c, result["C"], title="C(q) gravity", unit="N·m", color="C2")}
-    ax_h.set_xlabel("joint")
-    ax_c.set_xlabel("joint")
+    for ax, key in ((ax_h, "h"), (ax_c, "C")):
+        ax.bar(range(len(result[key])), result[key], fill=False, edgecolor="0.35", linestyle="--", lw=1,
+               label="defaults", zorder=3)
+        ax.legend(loc="best", fontsize=7, frameon=False)
+        ax.set_xlabel("joint")
     for ax in fig.axes:
         _title_at_top(ax)
     return drawn
