@@ -250,3 +250,25 @@ def test_sizes_must_match(case1):
         simulate(ROBOT, Drives(DRIVES.drives[:3]), [pd], hold_reference(POSE, 0.1))
     with pytest.raises(LedlibError, match="speed factors must be numbers > 0"):
         case_reference(case1, [1.0, 0.0])
+
+
+def test_a_mass_mismatched_model_reuses_the_compiled_form_scaled():
+    """D, h, C are linear in the J_i: a model with every J_i scaled is the compiled form times the factor."""
+    from ledlib.control.model import fast_model, mismatched_model
+
+    robot = paper_arm(lengths=(0.4, 0.42, 0.35, 0.15))  # a model no other test compiled
+    fast_model(robot)
+    for pct in (-20.0, 35.0):
+        model = mismatched_model(robot, mass_error_pct=pct)
+        fast = fast_model(model)
+        assert fast._scale == pytest.approx(1 + pct / 100, rel=1e-12)
+        q = np.random.default_rng(3).uniform(-2, 2, (20, 4))
+        qd = np.random.default_rng(4).uniform(-2, 2, (20, 4))
+        np.testing.assert_allclose(fast.inertia_matrix(q), model.inertia_matrix(q), rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(fast.velocity_terms(q, qd), model.velocity_terms(q, qd), rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(fast.gravity_terms(q), model.gravity_terms(q), rtol=1e-12, atol=1e-11)
+    with_payload = fast_model(mismatched_model(robot, mass_error_pct=10.0, payload_kg=1.0))
+    assert with_payload._scale == 1.0  # not a uniform scaling: compiled anew
+    q = np.zeros((1, 4))
+    np.testing.assert_allclose(with_payload.gravity_terms(q),
+                               mismatched_model(robot, 10.0, 1.0).gravity_terms(q), rtol=1e-12)

@@ -67,12 +67,14 @@ class FastModel:
     True
     """
 
-    def __init__(self, robot):
+    def __init__(self, robot, scaled=None):
         from ..symbolic import closed_form
 
         self.robot = robot
         self.n = robot.n
-        self._numeric = closed_form(robot).numeric()
+        # D, h and C are linear in the pseudo-inertias J_i: a model whose every J_i is s times a
+        # compiled one's is that compiled form times s (a mass mismatch, exactly, without a derivation)
+        self._numeric, self._scale = scaled or (closed_form(robot).numeric(), 1.0)
 
     def inertia_matrix(self, q):
         """D(q), (N, n, n) kg·m², for q (N, n) rad.
@@ -81,7 +83,7 @@ class FastModel:
         >>> fast_model(paper_arm()).inertia_matrix(np.zeros((2, 4))).shape
         (2, 4, 4)
         """
-        return self._numeric.inertia_matrix(q)
+        return self._scale * self._numeric.inertia_matrix(q)
 
     def velocity_terms(self, q, qd):
         """h(q, q̇), (N, n) N·m, for q, q̇ (N, n).
@@ -90,7 +92,7 @@ class FastModel:
         >>> float(np.abs(fast_model(paper_arm()).velocity_terms(np.zeros((1, 4)), np.zeros((1, 4)))).max())
         0.0
         """
-        return self._numeric.velocity_terms(q, qd)
+        return self._scale * self._numeric.velocity_terms(q, qd)
 
     def gravity_terms(self, q):
         """C(q), (N, n) N·m, for q (N, n) — the gravity vector.
@@ -99,7 +101,7 @@ class FastModel:
         >>> fast_model(paper_arm()).gravity_terms(np.zeros((1, 4))).round(2).tolist()   # arm stretched out
         [[0.0, 38.87, 11.4, 1.1]]
         """
-        return self._numeric.gravity_terms(q)
+        return self._scale * self._numeric.gravity_terms(q)
 
     def __repr__(self):
         return f"FastModel({self.robot!r})"
@@ -141,11 +143,25 @@ def fast_model(model):
     if key in _CACHE:
         _CACHE.move_to_end(key)
         return _CACHE[key]
-    compiled = FastModel(model)
+    compiled = FastModel(model, scaled=_scaled_form(model, key))
     _CACHE[key] = compiled
     while len(_CACHE) > CACHE_SIZE:
         _CACHE.popitem(last=False)
     return compiled
+
+
+def _scaled_form(model, key):
+    """(compiled form, s) of a cached model whose every J_i times s is ``model``'s, else None."""
+    J = model.chain().J
+    for other, compiled in _CACHE.items():
+        if other[:6] + other[7:] != key[:6] + key[7:] or compiled._scale != 1.0:
+            continue  # another structure, gravity, or itself a scaled copy
+        J0 = compiled.robot.chain().J
+        k = np.unravel_index(np.argmax(np.abs(J0)), J0.shape)
+        scale = J[k] / J0[k] if J0[k] else 0.0
+        if scale > 0 and np.allclose(J, scale * J0, rtol=1e-13, atol=0):
+            return compiled._numeric, float(scale)
+    return None
 
 
 def same_model(a, b):
