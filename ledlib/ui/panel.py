@@ -100,7 +100,10 @@ class Panel(ipywidgets.VBox):
     def __init__(self, controls, compute, render, columns=1, title=None, show_delay_s=0.05):
         items = list(dict(controls).values())
         per_column = -(-len(items) // max(1, columns))
-        grid = ipywidgets.HBox([ipywidgets.VBox(items[k:k + per_column]) for k in range(0, len(items), per_column)])
+        # the columns wrap onto a new row where the output is too narrow for them side by side
+        grid = ipywidgets.HBox([ipywidgets.VBox(items[k:k + per_column], layout=ipywidgets.Layout(margin="0 1.5em 0 0"))
+                                for k in range(0, len(items), per_column)],
+                               layout=ipywidgets.Layout(flex_flow="row wrap"))
         output = ipywidgets.Output()
         head = [ipywidgets.HTML(f"<b>{title}</b>")] if title else []
         super().__init__([*head, grid, output])
