@@ -88,6 +88,7 @@ def joint_angles_panel(robot=None, q_deg=(0.0, 30.0, -60.0, 30.0), views=("side"
         if drawn:  # the same figure and limits, the arm moved in it (faster than a new one)
             for arm in drawn["arms"]:
                 move_arm(arm, frames)
+                _fix_limits(arm, reach_m(robot))
         else:
             drawn["fig"], drawn["arms"] = _arm_figure(frames, views, reach_m(robot))
         return f"tool at x = {x:.3f} m, y = {y:.3f} m, z = {z:.3f} m", [drawn["fig"]]
@@ -106,13 +107,24 @@ def reach_m(robot):
     return float(sum(abs(link.a) + abs(link.d) for link in robot.links))
 
 
+def _fix_limits(arm, reach):
+    """±``reach`` (m) on every axis of a drawing (z from −reach too: the arm can point down)."""
+    ax = arm.links.axes
+    ax.set_xlim(-1.05 * reach, 1.05 * reach)
+    ax.set_ylim(-1.05 * reach, 1.05 * reach)
+    if arm.view == "3d":
+        ax.set_zlim(-1.05 * reach, 1.05 * reach)
+    else:
+        ax.set_aspect("equal", adjustable="box")   # both limits fixed: the box keeps the scale true
+
+
 def _arm_figure(frames, views, reach):
     """The panel's figure, one drawing of the pose per view, and the artists of each drawing.
 
-    Every 2-D view shows ±``reach`` (m) on both axes, whatever the pose, so a change of angle
-    is a change of the drawing, not of the scale; with the limits fixed the layout cannot change
+    Every view shows ±``reach`` (m) on each axis, whatever the pose, so a change of angle is a
+    change of the drawing, not of the scale; with the limits fixed the layout cannot change
     either, so it is computed once and kept (a redraw without the layout pass is about twice as
-    fast). The 3-D view keeps :func:`ledlib.draw_arm`'s ±reach of the pose.
+    fast).
     """
     fig, axes = _figure(len(views), 4.2 * len(views), 3.8, [("3d" if v == "3d" else None) for v in views])
     arms = []
@@ -120,10 +132,7 @@ def _arm_figure(frames, views, reach):
         arms.append(draw_arm_pose(ax, frames, view=view))
         if view != "3d":
             _title_at_top(ax)
-            ax.set_xlim(-1.05 * reach, 1.05 * reach)
-            ax.set_ylim(-1.05 * reach, 1.05 * reach)
-            ax.set_aspect("equal", adjustable="box")   # both limits fixed: the box keeps the scale true
-    if "3d" not in views:
-        fig.draw_without_rendering()
-        fig.set_layout_engine("none")
+        _fix_limits(arms[-1], reach)
+    fig.draw_without_rendering()
+    fig.set_layout_engine("none")
     return fig, arms
