@@ -1,5 +1,6 @@
 """``python -m ledlib`` against a hostile user: output paths, signals, memory, help, bad input."""
 
+import contextlib
 import os
 import re
 import signal
@@ -86,10 +87,11 @@ def test_csv_into_a_fifo_writes_straight_through(tmp_path, capsys):
     try:
         assert cli.main(["case", "1", "--csv", str(fifo)]) == 0
     finally:
-        if reader.is_alive() and stat.S_ISFIFO(os.stat(fifo).st_mode):  # the writer never came: unblock
-            with open(fifo, "wb"):
-                pass
-        reader.join(10)
+        reader.join(10)  # the reader may still be reading what was written: let it finish first
+        if reader.is_alive() and stat.S_ISFIFO(os.stat(fifo).st_mode):  # the writer never came: unblock it
+            with contextlib.suppress(OSError):  # without blocking: a reader that just left is no partner
+                os.close(os.open(fifo, os.O_WRONLY | os.O_NONBLOCK))
+            reader.join(10)
     assert stat.S_ISFIFO(os.lstat(fifo).st_mode)  # not replaced by a regular file
     assert received and received[0].decode().splitlines()[0] == ",".join(CSV_COLUMNS)
     assert [p.name for p in tmp_path.iterdir()] == ["pipe.csv"]
