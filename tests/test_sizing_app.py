@@ -235,7 +235,10 @@ def test_a_start_file_that_is_not_among_the_choices_is_refused():
         sizing_app(robot_file="robots/nope.toml")
 
 
-def test_in_a_kernel_a_burst_of_changes_is_sized_once_with_its_last_value():
+def test_in_a_kernel_a_burst_of_changes_is_sized_once_with_its_last_value(monkeypatch):
+    import ledlib.ui.sizing_app
+
+    monkeypatch.setattr(ledlib.ui.sizing_app, "in_kernel", lambda: True)  # the event loop below is a kernel's
     app = sizing_app()
     payload, sized = control(app, ipywidgets.FloatSlider, "payload"), []
     refresh = app.refresh
@@ -251,3 +254,16 @@ def test_in_a_kernel_a_burst_of_changes_is_sized_once_with_its_last_value():
     expected = sizing_response("aluminium_6061", 0.40, 0.35, payload_kg=3.0).table["peak_torque_Nm"]
     assert selection(app)["peak torque (N·m)"].tolist() == [float(f"{x:.3g}") for x in expected]
     assert app.progress.layout.visibility == "hidden"
+
+
+def test_an_event_loop_that_is_not_a_kernels_sizes_at_once():
+    """Outside a kernel (here a plain asyncio loop, as Playwright's tests leave one running) nothing waits on it."""
+    app = sizing_app()
+    payload = control(app, ipywidgets.FloatSlider, "payload")
+    before = selection(app)["peak torque (N·m)"].iloc[1]
+
+    async def change():
+        payload.value = 4.0
+        return selection(app)["peak torque (N·m)"].iloc[1]
+
+    assert asyncio.run(change()) > before + 10  # sized before the coroutine returned, not scheduled

@@ -136,7 +136,7 @@ class Panel(ipywidgets.VBox):
         """
         self.result = self.compute(**self.values())
         self.text, self.figures = self.render(self.result)
-        if not _in_kernel():
+        if not in_kernel():
             return
         try:
             loop = asyncio.get_running_loop()
@@ -289,7 +289,7 @@ def _png(fig, dpi=100):
     return buffer.getvalue()
 
 
-def _in_kernel():
+def in_kernel():
     """True inside a Jupyter kernel (a notebook, nbval), False in plain Python and pytest."""
     try:
         from IPython import get_ipython

@@ -27,6 +27,7 @@ from ..files import DATA_DIR, read_toml
 from ..sizing.checks import CHECKS
 from ..sizing.command import DEFAULT_CATALOG, DEFAULT_ROBOT, DEFAULT_WORKCELL, report_inputs
 from ..sizing.report import figure_png, report_html, shown_path, write_csv
+from .panel import in_kernel
 from .sizing_panels import report_figures, sizing_controls, sizing_inputs, sizing_response
 
 _CHECK_NAMES = {key: what for key, what, _ in CHECKS}
@@ -266,14 +267,17 @@ class SizingApp(ipywidgets.VBox):
     def _changed(self, change=None):
         """A value changed: size once the changes settle (a burst of arrow keys is sized once, with its last values).
 
-        In a kernel the sizing waits :attr:`settle_s` for the next change; without an event loop
-        (plain Python, pytest) it runs at once.
+        In a kernel the sizing waits :attr:`settle_s` for the next change on the kernel's event
+        loop; elsewhere (plain Python, pytest, an event loop that is not a kernel's, such as one
+        Playwright runs) it runs at once.
         """
         if self._holding:
             return
         try:
-            loop = asyncio.get_running_loop()
+            loop = asyncio.get_running_loop() if in_kernel() else None
         except RuntimeError:
+            loop = None
+        if loop is None:
             self.refresh()
             return
         if self._pending is not None:
