@@ -200,7 +200,10 @@ def layout_log(artifacts):
     (artifacts / "layout.json").write_text(json.dumps(log, indent=1) + "\n")
 
 
-@pytest.fixture(scope="session")
+# The servers and the browser last one test module each: Playwright's sync API keeps an asyncio
+# loop marked as running in pytest's thread while it is started, which the rest of the test run
+# must not see (asyncio.run fails under it, and code asking for a running loop finds one).
+@pytest.fixture(scope="module")
 def lab_server(tmp_path_factory):
     """JupyterLab serving a temporary copy of ``notebooks/`` as ``<root>/notebooks/``; stopped at the end.
 
@@ -232,7 +235,7 @@ def lab_server(tmp_path_factory):
             server.stop()
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def voila_server(tmp_path_factory):
     """voila serving ``notebooks/09-sizing-app.ipynb`` (read, never written); stopped at the end.
 
@@ -256,7 +259,7 @@ def voila_server(tmp_path_factory):
             server.stop()
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def browser():
     """Headless Chromium (Debian's package, never a downloaded one), closed at the end."""
     if not Path(CHROMIUM).is_file():
