@@ -133,8 +133,7 @@ class ModelChanges:
         if self.locked_from is None or self.is_symbolic:
             return robot
         free = self.locked_from.free  # the same point in the free model's last frame (rigidly attached)
-        state = self.locked_from.free_state(self, np.zeros((1, self.n)), *np.zeros((2, 1, self.n)))[0]
-        here, there = self.fkine(np.zeros(self.n))[-1], free.fkine(state[0])[-1]
+        here, there = self.fkine(np.zeros(self.n))[-1], free.fkine(self.free_states(*np.zeros((3, self.n)))[0])[-1]
         point = (np.linalg.inv(there) @ here @ np.append(np.asarray(com, dtype=float), 1.0))[:3]
         record = LockRecord(free.with_payload(mass, point), self.locked_from.held)
         return type(self)(robot.links, gravity=list(self.gravity), joint_numbers=self.joint_numbers,
@@ -219,8 +218,8 @@ class ModelChanges:
 
         Parameters
         ----------
-        q, qd, qdd : array_like, (n,) or (N, n), same shape
-            This model's joints: rad, rad/s, rad/s² (m, m/s, m/s² for prismatic joints).
+        q, qd, qdd
+            This model's joint states, as in :meth:`free_states`.
 
         Returns
         -------
