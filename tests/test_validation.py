@@ -499,3 +499,16 @@ def test_paper_arm_gravity_must_point_down():
 def test_shape_errors_print_the_shape(arm):
     with raises_naming("field 'gravity'", "expected shape (3,), got shape (2,)"):
         Manipulator(arm.links, gravity=(0.0, -9.81))
+
+
+@pytest.mark.parametrize("method", ["lagrange-euler", "newton-euler"])
+def test_a_result_that_overflows_is_an_error_not_nan(method):
+    """Finite but absurd rates (1e300 rad/s) overflow float64: one line naming the sample, never nan."""
+    robot = paper_arm()
+    qd = np.zeros((3, 4))
+    qd[2, 0] = 1e300
+    with pytest.raises(LedlibError, match="inverse_dynamics: the result overflows float64 at sample 2"):
+        robot.inverse_dynamics(np.zeros((3, 4)), qd, np.zeros((3, 4)), method=method)
+    with pytest.raises(LedlibError, match="the result overflows float64 at sample 0"):
+        robot.held_torques(np.zeros(4), qd[2], np.zeros(4))
+    assert np.isfinite(robot.inverse_dynamics(np.zeros(4), [1e100, 0, 0, 0], np.zeros(4), method=method)).all()

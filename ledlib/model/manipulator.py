@@ -296,20 +296,29 @@ class Manipulator(ModelChanges, Immutable):
         >>> robot.forward_dynamics(q, qd, tau).round(9).tolist()
         [0.3, 0.1, -2.0, 1.0]
         """
-        qdd = self._apply(newton_euler.forward_dynamics, q, qd, tau, names=("q", "qd", "tau"))
+        qdd = self._apply(newton_euler.forward_dynamics, q, qd, tau, names=("q", "qd", "tau"), finite=False)
         if problem := newton_euler.non_finite_samples(self.chain(), np.atleast_2d(np.asarray(q, dtype=float)),
                                                       np.atleast_2d(qdd)):
             raise LedlibError(f"forward_dynamics: {problem}")
         return qdd
 
-    def _apply(self, function, q, *rates, names=("q", "qd", "qdd")):
-        """Check the inputs (:func:`ledlib.validate.joint_arrays`), run a kernel, undo the batching."""
+    def _apply(self, function, q, *rates, names=("q", "qd", "qdd"), finite=True):
+        """Check the inputs (:func:`ledlib.validate.joint_arrays`), run a kernel, undo the batching.
+
+        With ``finite``, a result that overflows float64 (finite inputs, e.g. q̇ = 1e300 rad/s) is a
+        :class:`LedlibError` naming the first such sample, never a silent ``nan``.
+        """
         chain = self.chain()
         if chain.n == 0 and function is not type(chain).frames:
             raise LedlibError(f"{self!r} has no moving joints: there are no joint-space dynamics to compute")
         arrays, single = joint_arrays((q, *rates), names[:1 + len(rates)], chain.n,
                                       columns=[f"joint {j}" for j in self.joint_numbers])
-        result = chain.in_blocks(function, arrays, SAMPLE_BLOCK)
+        with np.errstate(over="ignore", invalid="ignore"):
+            result = chain.in_blocks(function, arrays, SAMPLE_BLOCK)
+        if finite and not np.isfinite(result).all():
+            k = int(np.argmax(~np.isfinite(result.reshape(len(result), -1)).all(axis=1)))
+            raise LedlibError(f"{function.__name__}: the result overflows float64 at sample {k}: "
+                              f"{', '.join(names[:1 + len(rates)])} or the model's parameters are too large")
         return result[0] if single else result
 
     def __repr__(self):
