@@ -4,6 +4,7 @@ the course issue), fixed axis limits and colour scales across redraws, the 7 →
 
 import base64
 import io
+import math
 import os
 import subprocess
 import sys
@@ -18,7 +19,8 @@ from PIL import Image
 
 from ledlib.cases import paper_case, torque_stats
 from ledlib.ui import case_panels, inertia_panels, kinematics_panels
-from ledlib.ui.panel import Panel, _png, figures_png, slider, text_figure
+from ledlib.ui.canvas import figure_png, figures_png, set_moving
+from ledlib.ui.panel import Panel, slider, text_figure
 
 WIDGET_VIEW = "application/vnd.jupyter.widget-view+json"
 
@@ -169,7 +171,33 @@ def test_case_panel_widens_only_where_a_curve_leaves_the_default_limits(case_pan
     finally:
         case_panel.controls["payload_kg"].value = 0.0
     assert _ylims(case_panel) == default  # back at the defaults: the default figure again
-    assert all(line.get_label() != "default T" for line in case_panel.figures[0].axes[0].get_lines())
+    (faint,) = [line for line in case_panel.figures[0].axes[1].get_lines() if line.get_label() == "default T"]
+    np.testing.assert_array_equal(faint.get_ydata(), case_panel.result.T[:, 1])  # under T, as at the start
+
+
+def test_case_panel_default_limits_are_round_values_around_the_curves(case_panel):
+    r = case_panel.result
+    for k, (lo, hi) in enumerate(_ylims(case_panel)):
+        parts = np.stack([r.T[:, k], r.inertial[:, k], r.h[:, k], r.C[:, k]])
+        assert lo < parts.min() and parts.max() < hi
+        for side in (lo, hi):  # 1, 1.5, 2, 3, 5 or 7.5 times a power of ten
+            mantissa = abs(side) / 10 ** np.floor(np.log10(abs(side)))
+            assert min(abs(mantissa - m) for m in (1, 1.5, 2, 3, 5, 7.5)) < 1e-9, side
+
+
+@pytest.mark.parametrize("value, up, expected", [(38.2, True, 50.0), (38.2, False, 30.0), (-3.2, False, -5.0),
+                                                 (-3.2, True, -3.0), (0.22, True, 0.3), (1000.0, True, 1000.0),
+                                                 (0.0, True, 0.0), (7.6, True, 10.0)])
+def test_round_limits_follow_the_1_1p5_2_3_5_7p5_ladder(value, up, expected):
+    assert case_panels._round(value, up) == pytest.approx(expected)
+
+
+def test_kept_limits_move_only_the_side_a_curve_leaves_and_never_collapse():
+    assert case_panels._kept((-5.0, 50.0), -1.0, 49.0) == (-5.0, 50.0)
+    assert case_panels._kept((-5.0, 50.0), -1.0, 52.0) == (-5.0, 75.0)  # 52 + 5 % of 53: up to 75
+    assert case_panels._kept((-5.0, 50.0), -6.0, 10.0) == (-7.5, 50.0)
+    lo, hi = case_panels._kept((math.inf, -math.inf), 0.0, 0.0)  # a flat zero curve
+    assert lo < 0.0 < hi
 
 
 def test_inertia_panel_colour_scale_is_fixed_over_the_sliders():
@@ -211,20 +239,55 @@ def _picture(fig):
     """What a figure shows: limits, line data, span extents, via-point positions, per axis."""
     return [(np.round(ax.get_xlim(), 9).tolist(), np.round(ax.get_ylim(), 9).tolist(),
              [np.asarray(line.get_xydata()).round(9).tolist() for line in ax.get_lines()],
-             [(p.get_x(), p.get_width()) for p in ax.patches], [t.xy for t in ax.texts]) for ax in fig.axes]
+             [(p.get_x(), p.get_width()) for p in ax.patches], [(t.xy, t.get_position()) for t in ax.texts])
+            for ax in fig.axes]
 
 
 @pytest.mark.parametrize("control, value", [("move_time_s", 5.0), ("payload_kg", 3.0), ("m2", 4.0)])
 def test_case_panel_moves_its_artists_and_shows_what_a_new_figure_would(control, value):
     panel = case_panels.case_torque_panel("2")
     default = case_panels.case_response("2", **panel.values())
-    ylim = _ylims(panel)
-    panel.controls["payload_kg"].value = 0.5  # the first change draws the faint default curve: a new figure
-    fig = panel.figures[0]
+    fig = panel.figures[0]  # the defaults' figure, the faint default T already under T
+    xlim, ylim = [ax.get_xlim() for ax in fig.axes], _ylims(panel)
+    panel.controls["payload_kg"].value = 0.5
     panel.controls[control].value = value
     assert panel.figures[0] is fig  # moved in place, not rebuilt
-    fresh = case_panels.render_response(panel.result, reference=default, ylim=ylim)[1][0]
+    fresh = case_panels.render_response(panel.result, reference=default, xlim=xlim, ylim=ylim)[1][0]
     assert _picture(fig) == _picture(fresh)
+    assert figure_png(fig) == figure_png(fresh)  # the moving artists over the kept background: the same image
+
+
+@pytest.mark.parametrize("control, step", [("m2", 0.1), ("l3", -0.01), ("move_time_s", 0.05), ("payload_kg", 0.1)])
+def test_case_panel_redraw_draws_only_what_moves_while_the_axes_hold(control, step, monkeypatch):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    panel = case_panels.case_torque_panel("1")
+    fig = panel.figures[0]
+    figure_png(fig)
+    full_draws = []
+    draw = FigureCanvasAgg.draw
+    monkeypatch.setattr(FigureCanvasAgg, "draw", lambda canvas: (full_draws.append(1), draw(canvas))[1])
+    limits = [(ax.get_xlim(), ax.get_ylim()) for ax in fig.axes]
+    panel.controls[control].value += step
+    quick = figure_png(fig)
+    assert [(ax.get_xlim(), ax.get_ylim()) for ax in fig.axes] == limits and full_draws == []
+    fig.stale = True  # a whole drawing of the same state
+    assert figure_png(fig) == quick and full_draws == [1]
+
+
+def test_a_change_outside_the_moving_artists_draws_the_figure_whole():
+    fig = Figure(figsize=(3, 2))
+    ax = fig.subplots()
+    (line,) = ax.plot([0, 1], [0, 1])
+    set_moving(fig, [line])
+    figure_png(fig)
+    ax.set_ylim(0, 2)  # a static change: the kept background is stale
+    changed = figure_png(fig)
+    fresh = Figure(figsize=(3, 2))
+    set_moving(fresh, fresh.subplots().plot([0, 1], [0, 1]))
+    fresh.axes[0].set_ylim(0, 2)
+    assert changed == figure_png(fresh)
+    assert figure_png(fig, dpi=72) == figure_png(fresh, dpi=72) and figure_png(fig) == changed  # another dpi
 
 
 def test_panel_coalesces_a_burst_of_changes_into_one_redisplay_in_a_kernel(tmp_path):
@@ -238,7 +301,8 @@ def test_panel_coalesces_a_burst_of_changes_into_one_redisplay_in_a_kernel(tmp_p
     ]]
     NotebookClient(nb, timeout=120, kernel_name="python3").execute()
     text = nb.cells[2].outputs[0]["text"]
-    assert text.splitlines()[0] == "1 2"  # the defaults shown at once; five changes, one redisplay
+    # the defaults and the first change shown at once; the four quick changes after it, once
+    assert text.splitlines()[0] == "2 3"
     assert "7.0000" in text.rstrip().splitlines()[-1]  # with the last values (J_44 = m = 7 kg)
     (state,) = nb.metadata.widgets.values()
     outputs = [m["state"]["outputs"] for m in state["state"].values() if m["model_name"] == "OutputModel"]
@@ -270,9 +334,9 @@ def test_inertia_panel_is_laid_out_once_and_redrawn_as_a_new_panel_looks():
     assert isinstance(fig.get_layout_engine(), PlaceHolderLayoutEngine)  # a redraw has no layout pass
     for mass, length in [(20.0, 1.5), (0.1, 0.05), (9.3, 0.77)]:
         panel.controls["mass"].value, panel.controls["length"].value = mass, length
-        shown = np.asarray(Image.open(io.BytesIO(_png(fig))).convert("RGB")).astype(int)
+        shown = np.asarray(Image.open(io.BytesIO(figure_png(fig))).convert("RGB")).astype(int)
         new = inertia_panels.link_inertia_panel(mass=mass, length=length).figures[0]
-        assert np.abs(shown - np.asarray(Image.open(io.BytesIO(_png(new))).convert("RGB")).astype(int)).max() <= 2
+        assert np.abs(shown - np.asarray(Image.open(io.BytesIO(figure_png(new))).convert("RGB")).astype(int)).max() <= 2
     assert [ax.get_position().bounds for ax in fig.axes] == positions
 
 

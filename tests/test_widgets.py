@@ -10,7 +10,8 @@ from PIL import Image
 
 from ledlib import LedlibError, Link, Manipulator, paper_arm
 from ledlib.ui import coefficient_panels, inertia_panels, kinematics_panels
-from ledlib.ui.panel import Panel, _png, slider
+from ledlib.ui.canvas import figure_png
+from ledlib.ui.panel import Panel, slider
 
 RNG = np.random.default_rng(7)
 
@@ -161,7 +162,7 @@ def test_coefficients_panel():
 # -- panels redraw in place ------------------------------------------------------------------
 def _pixels(fig):
     """The figure as the panel shows it (its PNG), RGB, as int."""
-    return np.asarray(Image.open(io.BytesIO(_png(fig))).convert("RGB")).astype(int)
+    return np.asarray(Image.open(io.BytesIO(figure_png(fig))).convert("RGB")).astype(int)
 
 
 def _arm_picture(fig):
@@ -235,7 +236,7 @@ def test_png_draws_the_figure_as_savefig_does_and_keeps_its_dpi():
     fig.savefig(saved, format="png", dpi=100)
     shown = _pixels(fig)
     assert np.abs(shown - np.asarray(Image.open(saved).convert("RGB")).astype(int)).max() <= 2
-    small, saved_small = Image.open(io.BytesIO(_png(fig, dpi=72))), io.BytesIO()
+    small, saved_small = Image.open(io.BytesIO(figure_png(fig, dpi=72))), io.BytesIO()
     fig.savefig(saved_small, format="png", dpi=72)
     assert small.size == Image.open(saved_small).size == (792, 244) and fig.dpi == 100
     assert np.array_equal(_pixels(fig), shown)  # a redraw of an unchanged figure is the same picture

@@ -11,6 +11,7 @@ Three parts (STYLE.md point 7):
   defaults, so a headless run (nbval, the tests) exercises it.
 """
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -22,6 +23,7 @@ from ..errors import LedlibError
 from ..paper.arm import paper_arm, paper_arm_parameters
 from ..viz.series import plot_joint_series
 from ..workcell.cell import CASES
+from .canvas import set_moving
 from .panel import Panel, slider
 
 
@@ -175,21 +177,21 @@ def response_text(response):
             + "".join(f"\nWARNING: {warning}" for warning in tool.warnings))
 
 
-def render_response(response, reference=None, ylim=None):
+def render_response(response, reference=None, xlim=None, ylim=None):
     """Summary text and one figure (T and its parts per joint) of a :func:`case_response`.
 
     The text is :func:`response_text`. Given a ``reference`` (the panel's default response),
-    its total T is drawn faintly behind the new curves, and given ``ylim`` (the default
-    figure's limits) each joint's axis keeps them, widened only on a side a curve leaves, so
-    a change shows as a change of the curves and not of the tick labels.
+    its total T is drawn faintly behind the new curves, and given ``xlim`` and ``ylim`` (the
+    default figure's limits) each axis keeps them, widened only on a side a curve leaves (to
+    the next tick past it), so a change shows as a change of the curves and not of the axes.
 
     Parameters
     ----------
     response : CaseResponse
     reference : CaseResponse, optional
-        Drawn as a faint grey "default T" when it differs from ``response``.
-    ylim : sequence of (float, float), optional
-        Per joint, the y limits to keep, N·m.
+        Its total T is drawn as a faint grey "default T".
+    xlim, ylim : sequence of (float, float), optional
+        Per joint, the time limits, s, and the torque limits, N·m, to keep.
 
     Returns
     -------
@@ -212,8 +214,8 @@ def render_response(response, reference=None, ylim=None):
     text = response_text(response)
     if response.error:
         return text, []
-    fig, artists = draw_response(response, reference)
-    _keep_ylim(fig.axes, ylim, _shown(response, artists))
+    fig = draw_response(response, reference)[0]
+    _keep_limits(fig.axes, response, reference, xlim, ylim)
     return text, [fig]
 
 
@@ -222,33 +224,26 @@ def _parts(response):
             "gravity C": response.C}
 
 
-def _differs(reference, response):
-    return reference is not None and not reference.error and not (
-        reference.T.shape == response.T.shape and np.array_equal(reference.T, response.T))
-
-
-def _shown(response, artists):
-    """Every array drawn, (N, n) each: what the y limits must hold."""
-    return [*_parts(response).values(), *([artists["reference"].T] if artists["reference"] is not None else [])]
-
-
 def draw_response(response, reference=None):
     """A new figure of a response (and a reference's total T, faint) and the artists that move.
+
+    The artists that follow the sliders (the curves, the locked span, the via-point marks and
+    names, and the legend above them) are the figure's moving artists
+    (:func:`ledlib.ui.canvas.set_moving`): a redraw that keeps the axes draws only them.
 
     Parameters
     ----------
     response : CaseResponse
         Not an error.
     reference : CaseResponse, optional
-        Its T is drawn faintly ("default T") when it differs from ``response``.
+        Its T is drawn faintly ("default T"), behind everything that moves.
 
     Returns
     -------
     fig : matplotlib.figure.Figure
     artists : dict
         For :func:`update_response_figure`: ``"lines"`` ((label, joint) → Line2D), the
-        ``"reference"`` drawn (or None), the via-point ``"via"`` markers per axis and the
-        drawing's ``"shape"``.
+        via-point ``"via"`` markers and names per axis and the drawing's ``"shape"``.
 
     Examples
     --------
@@ -258,43 +253,82 @@ def draw_response(response, reference=None):
     """
     fig = Figure(figsize=(13, 3.2), layout="constrained")
     axes = fig.subplots(1, response.T.shape[1])
-    drawn = _differs(reference, response)
+    drawn = reference is not None and not reference.error
     if drawn:
         for ax, column in zip(axes, reference.T.T, strict=True):
             ax.plot(reference.t, column, color="0.55", lw=2.5, alpha=0.45, label="default T", zorder=1)
     lines = plot_joint_series(axes, response.t, _parts(response), "torque (N·m)", spans=response.spans,
                               via=response.via)
-    data = set(lines.values())
+    for ax in axes:  # fixed above the via points' names, not searched for at every draw
+        ax.set_title(ax.get_title(), fontsize=10, pad=12, y=1.0)
+    axes[0].get_legend().remove()  # beside the axes, where no curve can run under it
+    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside right upper", fontsize=8)
+    for ax in axes[1:]:  # the via points' names once, over joint 1; their dotted lines run through all
+        for name in list(ax.texts):
+            name.remove()
+    data = list(lines.values())  # in the order drawn: total T under its parts
     via = [([line for line in ax.get_lines()[int(drawn):] if line not in data], list(ax.texts))  # past the faint T
            for ax in axes]
-    return fig, {"lines": lines, "reference": reference if drawn else None, "via": via,
-                 "shape": (drawn, len(response.spans), len(response.via[0]))}
+    set_moving(fig, [*data, *(artist for ax, (marks, names) in zip(axes, via, strict=True)
+                              for artist in (*ax.patches, *marks, *names))])
+    return fig, {"lines": lines, "via": via, "shape": (drawn, len(response.spans), len(response.via[0]))}
 
 
-def _keep_ylim(axes, ylim, shown):
-    """Keep each axis's y limits, widened (to the autoscaled side) only where a curve leaves them."""
-    if ylim is None:
-        return
+#: The round values an axis widens to, per decade: 1, 1.5, 2, 3, 5, 7.5 times a power of ten.
+_ROUND = (1.0, 1.5, 2.0, 3.0, 5.0, 7.5, 10.0)
+
+
+def _round(value, up):
+    """The next round value (:data:`_ROUND`) at or past ``value``: above it if ``up``, else below."""
+    if value == 0:
+        return 0.0
+    if value < 0:
+        return -_round(-value, not up)
+    decade = 10.0 ** math.floor(math.log10(value))
+    rounded = [mantissa * decade for mantissa in _ROUND]
+    return min(r for r in rounded if r >= value) if up else max((r for r in rounded if r <= value), default=0.0)
+
+
+def _kept(kept, low, high):
+    """Limits ``kept``, a side moved only where the data (``low``, ``high``) leave it.
+
+    It moves past them by a twentieth of their range, out to a round value (1, 1.5, 2, 3, 5,
+    7.5 times a power of ten), so a slider moved on step by step widens the axis seldom (each
+    widening is a full redraw), and the same data always give the same limits.
+    """
+    lo, hi = kept
+    margin = 0.05 * (high - low) or 0.05 * abs(high) or 1.0  # a flat curve still gets an axis of some height
+    return (lo if lo <= low else _round(low - margin, up=False), hi if high <= hi else _round(high + margin, up=True))
+
+
+def _keep_limits(axes, response, reference, xlim, ylim):
+    """Set each axis's limits to the kept ones (:func:`_kept`); an axis already there is not touched (not stale)."""
+    shown = [*_parts(response).values(), *([reference.T] if reference is not None and not reference.error else [])]
     low = np.min([np.min(values, axis=0) for values in shown], axis=0)
     high = np.max([np.max(values, axis=0) for values in shown], axis=0)
-    for ax, (lo, hi), data_lo, data_hi in zip(axes, ylim, low, high, strict=True):
-        auto_lo, auto_hi = ax.get_ylim()
-        ax.set_ylim(lo if data_lo >= lo else min(auto_lo, lo), hi if data_hi <= hi else max(auto_hi, hi))
+    times = [response.t, *([reference.t] if len(shown) > 4 else [])]
+    start, end = min(float(t[0]) for t in times), max(float(t[-1]) for t in times)
+    for k, ax in enumerate(axes):
+        if xlim is not None and ax.get_xlim() != (new := _kept(tuple(xlim[k]), start, end)):
+            ax.set_xlim(new)
+        if ylim is not None and ax.get_ylim() != (new := _kept(tuple(ylim[k]), low[k], high[k])):
+            ax.set_ylim(new)
 
 
-def update_response_figure(fig, artists, response, reference=None, ylim=None):
+def update_response_figure(fig, artists, response, reference=None, xlim=None, ylim=None):
     """Redraw a :func:`render_response` figure for a new response in place (``set_data``).
 
     The lines, the locked spans and the via-point markers move; the axes, titles, legend and
-    layout stay, which is faster than a new figure. Only possible when the new drawing has
+    layout stay, and the limits change only where a curve leaves them, so the next PNG draws
+    only the moving artists (:mod:`ledlib.ui.canvas`). Only possible when the new drawing has
     the same parts as the old (the reference shown or not, as many spans and via points).
 
     Parameters
     ----------
     fig : matplotlib.figure.Figure
     artists : dict
-        What :func:`_draw_response` returned with ``fig``.
-    response, reference, ylim
+        What :func:`draw_response` returned with ``fig``.
+    response, reference, xlim, ylim
         As in :func:`render_response`.
 
     Returns
@@ -312,8 +346,8 @@ def update_response_figure(fig, artists, response, reference=None, ylim=None):
     >>> update_response_figure(fig, artists, slow, reference=base)  # the faint curve is new
     False
     """
-    if response.error or artists["shape"] != (_differs(reference, response), len(response.spans),
-                                              len(response.via[0])):
+    drawn = reference is not None and not reference.error
+    if response.error or artists["shape"] != (drawn, len(response.spans), len(response.via[0])):
         return False
     parts = _parts(response)
     for (label, joint), line in artists["lines"].items():
@@ -322,13 +356,11 @@ def update_response_figure(fig, artists, response, reference=None, ylim=None):
         for rectangle, (start, end) in zip(ax.patches, response.spans, strict=True):
             rectangle.set_x(start)
             rectangle.set_width(end - start)
-        for line, name, time in zip(marks, names, response.via[0], strict=True):
+        for line, time in zip(marks, response.via[0], strict=True):
             line.set_xdata([time, time])
-            name.xy = (time, 1.0)
-        ax.set_autoscaley_on(True)  # _keep_ylim widens to where a new figure would autoscale
-        ax.relim()
-        ax.autoscale_view()
-    _keep_ylim(fig.axes, ylim, _shown(response, artists))
+        for name, time in zip(names, response.via[0][:len(names)], strict=True):  # names over joint 1 only
+            name.xy = name.xyann = (time, 1.0)  # the point and the text (an annotation's text is not at xy)
+    _keep_limits(fig.axes, response, reference, xlim, ylim)
     return True
 
 
@@ -368,16 +400,18 @@ def case_torque_panel(case, move_time_s=None):
     default, drawn = {}, {}
 
     def render(response):
-        reference, ylim = default.get("response"), default.get("ylim")
-        if "fig" in drawn and update_response_figure(drawn["fig"], drawn["artists"], response, reference, ylim):
-            return response_text(response), [drawn["fig"]]  # the same figure, its artists moved
         if response.error:
             drawn.clear()
             return render_response(response)
-        drawn["fig"], drawn["artists"] = draw_response(response, reference)
-        _keep_ylim(drawn["fig"].axes, ylim, _shown(response, drawn["artists"]))
-        if "response" not in default:  # the first figure drawn sets the scale
-            default.update(response=response, ylim=[ax.get_ylim() for ax in drawn["fig"].axes])
+        if "fig" not in drawn or not update_response_figure(drawn["fig"], drawn["artists"], response, **default):
+            drawn["fig"], drawn["artists"] = draw_response(response, default.get("reference", response))
+            axes = drawn["fig"].axes
+            if not default:  # the defaults' figure sets the reference, its time axes and round torque limits
+                default.update(reference=response, xlim=[ax.get_xlim() for ax in axes],
+                               ylim=[(math.inf, -math.inf)] * len(axes))  # kept nowhere: round around the curves
+                _keep_limits(axes, response, **default)
+                default["ylim"] = [ax.get_ylim() for ax in axes]
+            _keep_limits(axes, response, **default)
         return response_text(response), [drawn["fig"]]
 
     return Panel(controls, compute=lambda **values: case_response(case, **values), render=render,

@@ -9,12 +9,14 @@ a notebook without widget state), as a still image of its title, text and curren
 
 import asyncio
 import base64
-import io
+import math
 import textwrap
+import time
 
 import ipywidgets
 
 from ..errors import LedlibError
+from .canvas import figure_png, figures_png
 
 
 def slider(description, value, low, high, step, unit=""):
@@ -52,9 +54,10 @@ class Panel(ipywidgets.VBox):
     :attr:`result`; ``render(result)`` turns it into a text and figures, kept in :attr:`text`
     and :attr:`figures` and, inside a Jupyter kernel, shown in :attr:`output`. The callback
     runs once with the defaults when the panel is built. :attr:`result`, :attr:`text` and
-    :attr:`figures` follow every change at once; in a kernel the redisplay (drawing the
-    figures, ~0.05–0.3 s) waits ``show_delay_s`` for further changes, so a burst of changes (arrow
-    keys on a slider) is drawn once, with the last values. The panel *is* the widget: end a
+    :attr:`figures` follow every change at once. In a kernel a change is shown at once, unless
+    one was shown less than ``show_delay_s`` ago: then it is shown when that time is up, with
+    the values of that moment, so a burst of changes (arrow keys on a slider) is drawn at
+    most once per ``show_delay_s`` and ends with its last values. The panel *is* the widget: end a
     notebook cell with it to display it. Its display carries, next to the widget view, a PNG of
     its title, text and current figures and a plain-text summary, which a renderer without the
     widget's model (GitHub, an untrusted notebook, nbconvert without widget state) shows instead.
@@ -73,7 +76,7 @@ class Panel(ipywidgets.VBox):
     title : str, optional
         A line of text above the controls.
     show_delay_s : float
-        In a kernel, how long a redisplay waits for the next change, s.
+        In a kernel, the shortest time between two redisplays, s.
 
     Attributes
     ----------
@@ -112,7 +115,7 @@ class Panel(ipywidgets.VBox):
         self.compute, self.render = compute, render
         self.output = output
         self.result, self.text, self.figures = None, "", []
-        self.show_delay_s, self._pending, self._shows = show_delay_s, None, 0
+        self.show_delay_s, self._pending, self._shows, self._shown_at = show_delay_s, None, 0, -math.inf
         for control in items:
             control.observe(self.refresh, names="value")
         self.refresh()
@@ -142,12 +145,11 @@ class Panel(ipywidgets.VBox):
             loop = asyncio.get_running_loop()
         except RuntimeError:  # no event loop (a kernel thread): show now
             loop = None
-        if self._pending is not None:
-            self._pending.cancel()
-        if change is None or loop is None:
-            self._show()  # the defaults, and an explicit refresh(), are shown at once
-        else:
-            self._pending = loop.call_later(self.show_delay_s, self._show)
+        wait = self._shown_at + self.show_delay_s - time.monotonic()
+        if change is None or loop is None or (wait <= 0 and self._pending is None):
+            self._show()  # the defaults, an explicit refresh(), and a change after a quiet spell
+        elif self._pending is None:
+            self._pending = loop.call_later(wait, self._show)  # it shows the values of its moment
 
     def _show(self):
         """Draw the figures (PNG, one pass each) and set the output's text and images at once.
@@ -155,13 +157,16 @@ class Panel(ipywidgets.VBox):
         The output's ``outputs`` are set directly (not printed inside ``with output:``), so a
         redisplay that runs after the message that caused it still reaches the front end.
         """
-        self._pending = None
+        if self._pending is not None:
+            self._pending.cancel()
+            self._pending = None
         images = [{"output_type": "display_data", "metadata": {},
-                   "data": {"image/png": base64.b64encode(_png(fig)).decode("ascii"),
+                   "data": {"image/png": base64.b64encode(figure_png(fig)).decode("ascii"),
                             "text/plain": f"<figure {k + 1}>"}}
                   for k, fig in enumerate(self.figures)]
         self.output.outputs = ({"output_type": "stream", "name": "stdout", "text": self.text + "\n"}, *images)
         self._shows += 1
+        self._shown_at = time.monotonic()
 
     def summary(self):
         """The title and the text, as a reader without the widget sees them (``text/plain``).
@@ -228,65 +233,6 @@ def text_figure(title, text, width):
     fig.text(0.1 / width, 1 - (0.1 + head) / height, "\n".join(lines), family="monospace", fontsize=9,
              va="top", linespacing=1.2)
     return fig
-
-
-def figures_png(figures, dpi=100):
-    """One PNG, base64-encoded, of matplotlib figures stacked top to bottom (white between).
-
-    Parameters
-    ----------
-    figures : sequence of matplotlib.figure.Figure
-        At least one.
-    dpi : float
-        Pixels per inch.
-
-    Returns
-    -------
-    str
-        The PNG's bytes in base64 (ASCII), as a notebook's ``image/png`` output holds them.
-
-    Examples
-    --------
-    >>> from matplotlib.figure import Figure
-    >>> png = base64.b64decode(figures_png([Figure(figsize=(2, 1)), Figure(figsize=(3, 1))]))
-    >>> png[:8] == b"\\x89PNG\\r\\n\\x1a\\n"
-    True
-    """
-    from PIL import Image
-    images = [_png(fig, dpi) for fig in figures]
-    if len(images) > 1:
-        tiles = [Image.open(io.BytesIO(png)).convert("RGB") for png in images]
-        sheet = Image.new("RGB", (max(t.width for t in tiles), sum(t.height for t in tiles)), "white")
-        top = 0
-        for tile in tiles:
-            sheet.paste(tile, (0, top))
-            top += tile.height
-        buffer = io.BytesIO()
-        sheet.save(buffer, format="png")
-        images = [buffer.getvalue()]
-    return base64.b64encode(images[0]).decode("ascii")
-
-
-def _png(fig, dpi=100):
-    """The PNG bytes of a figure, drawn once on its Agg canvas (its constrained layout fits it: no tight box).
-
-    ``savefig`` lays a figure with a layout engine out in a drawing pass of its own before it
-    draws it; drawing the canvas lays it out and draws it in one pass, and the canvas keeps its
-    pixel buffer from one redraw to the next. The PNG is compressed fast (level 1): about a tenth
-    larger, about half the encoding time.
-    """
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from PIL import Image
-    canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
-    buffer = io.BytesIO()
-    kept, fig.dpi = fig.dpi, dpi
-    try:
-        canvas.draw()
-        image = Image.frombuffer("RGBA", canvas.get_width_height(physical=True), canvas.buffer_rgba())
-        image.save(buffer, format="png", compress_level=1, dpi=(dpi, dpi))
-    finally:
-        fig.dpi = kept
-    return buffer.getvalue()
 
 
 def in_kernel():

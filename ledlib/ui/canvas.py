@@ -1,0 +1,144 @@
+"""A panel's figures as PNG images, redrawn fast: what moves is drawn over a kept background.
+
+A panel redraws the same figure after every slider change. Most of it (axes, ticks, labels,
+titles, the layout that places them) does not change; only some lines, bands and labels move.
+:func:`set_moving` names those artists. :func:`figure_png` then draws the rest once, keeps the
+pixels, and later draws only the moving artists over a copy of them — matplotlib's blitting,
+done on the Agg canvas. The kept pixels are used only while nothing else in the figure has
+changed: any change to an artist that is not moving (a new axis limit, a title) marks the
+figure stale, and the next PNG is drawn whole (and its background kept anew).
+"""
+
+import base64
+import io
+import weakref
+
+#: Figure → its moving artists, and figure → (canvas size, dpi, kept background).
+_MOVING = weakref.WeakKeyDictionary()
+_BACKGROUND = weakref.WeakKeyDictionary()
+
+
+def set_moving(fig, artists):
+    """Name the artists of ``fig`` that change between redraws; :func:`figure_png` draws them last.
+
+    Moving artists are drawn in order of their ``zorder`` over everything else, so include a
+    legend that must stay above moving lines. Changing one of them does not mark the figure
+    stale (matplotlib's ``animated`` artists), so the background is kept.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    artists : iterable of matplotlib.artist.Artist
+        Artists of ``fig``; they replace any named before.
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> fig = Figure(figsize=(2, 1))
+    >>> (line,) = fig.subplots().plot([0, 1], [0, 1])
+    >>> set_moving(fig, [line]); line.get_animated()
+    True
+    """
+    artists = list(artists)
+    for artist in artists:
+        artist.set_animated(True)
+    _MOVING[fig] = sorted(artists, key=lambda artist: artist.get_zorder())
+    _BACKGROUND.pop(fig, None)
+
+
+def figure_png(fig, dpi=100):
+    """The PNG bytes of a figure, drawn once on its Agg canvas (its layout engine fits it: no tight box).
+
+    ``savefig`` lays a figure with a layout engine out in a drawing pass of its own before it
+    draws it; drawing the canvas lays it out and draws it in one pass. With moving artists
+    (:func:`set_moving`) and nothing else changed since the last call, only they are drawn,
+    over the kept background. The PNG is compressed fast (level 1): about a tenth larger,
+    about half the encoding time.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    dpi : float
+        Pixels per inch; a figure of another dpi is drawn at this one and left at its own.
+
+    Returns
+    -------
+    bytes
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> fig = Figure(figsize=(2, 1))
+    >>> (line,) = fig.subplots().plot([0, 1], [0, 1])
+    >>> set_moving(fig, [line])
+    >>> first = figure_png(fig)
+    >>> line.set_ydata([1, 0]); fig.stale      # a moving artist leaves the background valid
+    False
+    >>> figure_png(fig) != first, figure_png(fig)[:4]
+    (True, b'\\x89PNG')
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from PIL import Image
+    canvas = fig.canvas if isinstance(fig.canvas, FigureCanvasAgg) else FigureCanvasAgg(fig)
+    kept = fig.dpi
+    if kept != dpi:
+        fig.dpi = dpi
+    try:
+        moving = _MOVING.get(fig, [])
+        size = (canvas.get_width_height(physical=True), dpi)
+        background = _BACKGROUND.get(fig)
+        if moving and background is not None and background[0] == size and not fig.stale:
+            canvas.restore_region(background[1])
+        else:
+            canvas.draw()  # everything but the moving artists; the layout engine runs here
+            if moving:
+                _BACKGROUND[fig] = (size, canvas.copy_from_bbox(fig.bbox))
+        renderer = canvas.get_renderer()
+        for artist in moving:
+            artist.draw(renderer)
+        fig.stale = False  # all drawn (a legend's draw marks its axes stale, as Figure.draw's own pass does)
+        image = Image.frombuffer("RGBA", size[0], canvas.buffer_rgba())
+        buffer = io.BytesIO()
+        image.save(buffer, format="png", compress_level=1, dpi=(dpi, dpi))
+    finally:
+        if kept != dpi:
+            fig.dpi = kept
+            _BACKGROUND.pop(fig, None)
+    return buffer.getvalue()
+
+
+def figures_png(figures, dpi=100):
+    """One PNG, base64-encoded, of matplotlib figures stacked top to bottom (white between).
+
+    Parameters
+    ----------
+    figures : sequence of matplotlib.figure.Figure
+        At least one.
+    dpi : float
+        Pixels per inch.
+
+    Returns
+    -------
+    str
+        The PNG's bytes in base64 (ASCII), as a notebook's ``image/png`` output holds them.
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> png = base64.b64decode(figures_png([Figure(figsize=(2, 1)), Figure(figsize=(3, 1))]))
+    >>> png[:8] == b"\\x89PNG\\r\\n\\x1a\\n"
+    True
+    """
+    from PIL import Image
+    images = [figure_png(fig, dpi) for fig in figures]
+    if len(images) > 1:
+        tiles = [Image.open(io.BytesIO(png)).convert("RGB") for png in images]
+        sheet = Image.new("RGB", (max(t.width for t in tiles), sum(t.height for t in tiles)), "white")
+        top = 0
+        for tile in tiles:
+            sheet.paste(tile, (0, top))
+            top += tile.height
+        buffer = io.BytesIO()
+        sheet.save(buffer, format="png")
+        images = [buffer.getvalue()]
+    return base64.b64encode(images[0]).decode("ascii")
