@@ -18,7 +18,7 @@ from nbconvert import HTMLExporter
 from PIL import Image
 
 from ledlib.cases import paper_case, torque_stats
-from ledlib.ui import case_panels, inertia_panels, kinematics_panels
+from ledlib.ui import canvas, case_panels, inertia_panels, kinematics_panels
 from ledlib.ui.canvas import figure_png, figures_png, set_moving
 from ledlib.ui.panel import Panel, slider, text_figure
 
@@ -189,14 +189,14 @@ def test_case_panel_default_limits_are_round_values_around_the_curves(case_panel
                                                  (-3.2, True, -3.0), (0.22, True, 0.3), (1000.0, True, 1000.0),
                                                  (0.0, True, 0.0), (7.6, True, 10.0)])
 def test_round_limits_follow_the_1_1p5_2_3_5_7p5_ladder(value, up, expected):
-    assert case_panels._round(value, up) == pytest.approx(expected)
+    assert canvas.round_limit(value, up) == pytest.approx(expected)
 
 
 def test_kept_limits_move_only_the_side_a_curve_leaves_and_never_collapse():
-    assert case_panels._kept((-5.0, 50.0), -1.0, 49.0) == (-5.0, 50.0)
-    assert case_panels._kept((-5.0, 50.0), -1.0, 52.0) == (-5.0, 75.0)  # 52 + 5 % of 53: up to 75
-    assert case_panels._kept((-5.0, 50.0), -6.0, 10.0) == (-7.5, 50.0)
-    lo, hi = case_panels._kept((math.inf, -math.inf), 0.0, 0.0)  # a flat zero curve
+    assert canvas.kept_limits((-5.0, 50.0), -1.0, 49.0) == (-5.0, 50.0)
+    assert canvas.kept_limits((-5.0, 50.0), -1.0, 52.0) == (-5.0, 75.0)  # 52 + 5 % of 53: up to 75
+    assert canvas.kept_limits((-5.0, 50.0), -6.0, 10.0) == (-7.5, 50.0)
+    lo, hi = canvas.kept_limits((math.inf, -math.inf), 0.0, 0.0)  # a flat zero curve
     assert lo < 0.0 < hi
 
 

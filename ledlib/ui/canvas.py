@@ -11,6 +11,7 @@ figure stale, and the next PNG is drawn whole (and its background kept anew).
 
 import base64
 import io
+import math
 import weakref
 
 #: Figure → its moving artists, and figure → (canvas size, dpi, kept background).
@@ -142,3 +143,66 @@ def figures_png(figures, dpi=100):
         sheet.save(buffer, format="png")
         images = [buffer.getvalue()]
     return base64.b64encode(images[0]).decode("ascii")
+
+
+#: The round values an axis widens to, per decade: 1, 1.5, 2, 3, 5, 7.5 times a power of ten.
+ROUND_VALUES = (1.0, 1.5, 2.0, 3.0, 5.0, 7.5, 10.0)
+
+
+def round_limit(value, up):
+    """The next round value (:data:`ROUND_VALUES` times a power of ten) at or past ``value``.
+
+    Parameters
+    ----------
+    value : float
+    up : bool
+        Round towards +∞ if True, else towards −∞.
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> round_limit(38.2, up=True), round_limit(38.2, up=False), round_limit(-3.2, up=False)
+    (50.0, 30.0, -5.0)
+    """
+    if value == 0:
+        return 0.0
+    if value < 0:
+        return -round_limit(-value, not up)
+    decade = 10.0 ** math.floor(math.log10(value))
+    rounded = [mantissa * decade for mantissa in ROUND_VALUES]
+    return min(r for r in rounded if r >= value) if up else max(r for r in rounded if r <= value)
+
+
+def kept_limits(kept, low, high):
+    """Axis limits ``kept``, a side moved only where the data leave it.
+
+    The side moves past the data by a twentieth of their range, out to a round value
+    (:func:`round_limit`), so a slider moved on step by step widens the axis seldom (each
+    widening is a whole redraw, :func:`figure_png`), and the same data always give the same
+    limits. ``kept = (inf, -inf)`` keeps nothing: round limits around the data.
+
+    Parameters
+    ----------
+    kept : tuple of (float, float)
+        The limits to keep, in the data's unit.
+    low, high : float
+        The data's smallest and largest value.
+
+    Returns
+    -------
+    tuple of (float, float)
+
+    Examples
+    --------
+    >>> kept_limits((-5.0, 50.0), -1.0, 49.0), kept_limits((-5.0, 50.0), -1.0, 52.0)
+    ((-5.0, 50.0), (-5.0, 75.0))
+    >>> kept_limits((math.inf, -math.inf), -3.2, 39.9)   # 5 % of the range past each end
+    (-7.5, 50.0)
+    """
+    lo, hi = kept
+    margin = 0.05 * (high - low) or 0.05 * abs(high) or 1.0  # a flat curve still gets an axis of some height
+    return (lo if lo <= low else round_limit(low - margin, up=False),
+            hi if high <= hi else round_limit(high + margin, up=True))

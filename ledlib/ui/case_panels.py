@@ -23,7 +23,7 @@ from ..errors import LedlibError
 from ..paper.arm import paper_arm, paper_arm_parameters
 from ..viz.series import plot_joint_series
 from ..workcell.cell import CASES
-from .canvas import set_moving
+from .canvas import kept_limits, set_moving
 from .panel import Panel, slider
 
 
@@ -274,33 +274,6 @@ def draw_response(response, reference=None):
     return fig, {"lines": lines, "via": via, "shape": (drawn, len(response.spans), len(response.via[0]))}
 
 
-#: The round values an axis widens to, per decade: 1, 1.5, 2, 3, 5, 7.5 times a power of ten.
-_ROUND = (1.0, 1.5, 2.0, 3.0, 5.0, 7.5, 10.0)
-
-
-def _round(value, up):
-    """The next round value (:data:`_ROUND`) at or past ``value``: above it if ``up``, else below."""
-    if value == 0:
-        return 0.0
-    if value < 0:
-        return -_round(-value, not up)
-    decade = 10.0 ** math.floor(math.log10(value))
-    rounded = [mantissa * decade for mantissa in _ROUND]
-    return min(r for r in rounded if r >= value) if up else max((r for r in rounded if r <= value), default=0.0)
-
-
-def _kept(kept, low, high):
-    """Limits ``kept``, a side moved only where the data (``low``, ``high``) leave it.
-
-    It moves past them by a twentieth of their range, out to a round value (1, 1.5, 2, 3, 5,
-    7.5 times a power of ten), so a slider moved on step by step widens the axis seldom (each
-    widening is a full redraw), and the same data always give the same limits.
-    """
-    lo, hi = kept
-    margin = 0.05 * (high - low) or 0.05 * abs(high) or 1.0  # a flat curve still gets an axis of some height
-    return (lo if lo <= low else _round(low - margin, up=False), hi if high <= hi else _round(high + margin, up=True))
-
-
 def _keep_limits(axes, response, reference, xlim, ylim):
     """Set each axis's limits to the kept ones (:func:`_kept`); an axis already there is not touched (not stale)."""
     shown = [*_parts(response).values(), *([reference.T] if reference is not None and not reference.error else [])]
@@ -309,9 +282,9 @@ def _keep_limits(axes, response, reference, xlim, ylim):
     times = [response.t, *([reference.t] if len(shown) > 4 else [])]
     start, end = min(float(t[0]) for t in times), max(float(t[-1]) for t in times)
     for k, ax in enumerate(axes):
-        if xlim is not None and ax.get_xlim() != (new := _kept(tuple(xlim[k]), start, end)):
+        if xlim is not None and ax.get_xlim() != (new := kept_limits(tuple(xlim[k]), start, end)):
             ax.set_xlim(new)
-        if ylim is not None and ax.get_ylim() != (new := _kept(tuple(ylim[k]), low[k], high[k])):
+        if ylim is not None and ax.get_ylim() != (new := kept_limits(tuple(ylim[k]), low[k], high[k])):
             ax.set_ylim(new)
 
 
