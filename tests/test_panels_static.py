@@ -355,3 +355,21 @@ def test_in_place_updates_refuse_a_drawing_of_another_size():
     bars = show_vector(Figure().add_subplot(), [1.0, 2.0])
     with pytest.raises(LedlibError, match="update_vector: 3 values for a drawing of 2 bars"):
         update_vector(bars, [1.0, 2.0, 3.0])
+
+
+@pytest.mark.parametrize("control, value", [("omega_rad_s", 30.0), ("speed", 1.5), ("strategy", "pd")])
+def test_control_panel_moves_its_curves_and_shows_what_a_new_figure_would(control, value):
+    from ledlib.ui.control_panels import control_panel, render_control
+
+    panel = control_panel()
+    fig = panel.figures[0]
+    axes = np.reshape(fig.axes, (2, -1))
+    limits = {"x": axes[0, 0].get_xlim(), "error": [ax.get_ylim() for ax in axes[0]],
+              "torque": [ax.get_ylim() for ax in axes[1]]}
+    for ax, row in zip(fig.axes, [*panel.result.error_mrad.T, *panel.result.torque_Nm.T], strict=True):
+        lo, hi = ax.get_ylim()
+        assert lo < row.min() and row.max() < hi and lo == canvas.round_limit(lo, up=False)  # round, around the curve
+    panel.controls[control].value = value
+    assert panel.figures[0] is fig and panel.result.error is None
+    fresh = render_control(panel.result, limits=limits)[1][0]
+    assert _picture(fig) == _picture(fresh) and figure_png(fig) == figure_png(fresh)

@@ -13,9 +13,11 @@ Three parts (STYLE.md point 7):
 """
 
 import functools
+import math
 from dataclasses import dataclass
 
 import ipywidgets
+import numpy as np
 from matplotlib.figure import Figure
 
 from ..cases import CASE_TITLES, build_case
@@ -25,7 +27,8 @@ from ..control.results import tracking_stats
 from ..errors import LedlibError
 from ..model.robot_file import load_robot
 from ..viz.series import plot_joint_series
-from .panel import Panel, slider
+from .canvas import kept_limits, set_moving
+from .panel import Panel, _title_at_top, slider
 
 
 @functools.cache
@@ -111,12 +114,37 @@ def control_response(case, strategy, speed, omega_rad_s, mismatch_pct):
                            stats=tracking_stats(run)[0])
 
 
-def render_control(response):
+def control_text(response):
+    """The panel's summary of a :func:`control_response`: peak errors, peak torques, time at the limit.
+
+    >>> control_text(ControlResponse(error="gains too high", title="case I"))
+    'case I: gains too high'
+    """
+    if response.error:
+        return f"{response.title}: {response.error}"
+    stats = response.stats
+    return (f"{response.title}\npeak error (mrad): "
+            + ", ".join(f"q{j + 1} {1e3 * e:.2f}" for j, e in enumerate(stats.peak_error_rad))
+            + "\npeak |T| (N·m): " + ", ".join(f"T{j + 1} {p:.1f}" for j, p in enumerate(stats.peak_joint_torque_Nm))
+            + "; at the torque limit: "
+            + ", ".join(f"{100 * f:.0f} %" for f in stats.saturated_fraction) + " of the time")
+
+
+def render_control(response, limits=None):
     """Summary text and one figure (tracking error and joint torque per joint) of a :func:`control_response`.
+
+    Parameters
+    ----------
+    response : ControlResponse
+    limits : dict, optional
+        ``{"x": (s, s), "error": [(mrad, mrad)] * n, "torque": [(N·m, N·m)] * n}``: the limits
+        to keep (the default figure's), widened only where a curve leaves them
+        (:func:`ledlib.ui.canvas.kept_limits`); autoscaled if None.
 
     Returns
     -------
     text : str
+        :func:`control_text`.
     figures : list of matplotlib.figure.Figure
         Empty when the response is an error.
 
@@ -126,22 +154,82 @@ def render_control(response):
     ('case I: gains too high', [])
     """
     if response.error:
-        return f"{response.title}: {response.error}", []
-    stats = response.stats
-    text = (f"{response.title}\npeak error (mrad): "
-            + ", ".join(f"q{j + 1} {1e3 * e:.2f}" for j, e in enumerate(stats.peak_error_rad))
-            + "\npeak |T| (N·m): " + ", ".join(f"T{j + 1} {p:.1f}" for j, p in enumerate(stats.peak_joint_torque_Nm))
-            + "; at the torque limit: "
-            + ", ".join(f"{100 * f:.0f} %" for f in stats.saturated_fraction) + " of the time")
+        return control_text(response), []
+    fig = draw_control(response)[0]
+    _keep_limits(fig, response, limits)
+    return control_text(response), [fig]
+
+
+def draw_control(response):
+    """A new figure of a response: errors (top row) and joint torques with their limits (bottom row).
+
+    The error and torque curves are the figure's moving artists (:func:`ledlib.ui.canvas.set_moving`).
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+    lines : dict of (str, int) to matplotlib.lines.Line2D
+        ``("error", joint)`` and ``("torque", joint)`` → the curve.
+
+    Examples
+    --------
+    >>> fig, lines = draw_control(control_response("1", "pd-gravity", 1.0, 20.0, 0.0))
+    >>> len(fig.axes), sorted(lines)[:2]
+    (8, [('error', 1), ('error', 2)])
+    """
     fig = Figure(figsize=(13, 5), layout="constrained")
     axes = fig.subplots(2, 4, sharex=True)
-    plot_joint_series(axes[0], response.t, {"error q_ref − q": response.error_mrad}, "error (mrad)")
-    plot_joint_series(axes[1], response.t, {"joint torque N η τ_m": response.torque_Nm}, "torque (N·m)",
-                      titles=[""] * len(axes[1]))
+    errors = plot_joint_series(axes[0], response.t, {"error q_ref − q": response.error_mrad}, "error (mrad)")
+    torques = plot_joint_series(axes[1], response.t, {"joint torque N η τ_m": response.torque_Nm}, "torque (N·m)",
+                                titles=[""] * len(axes[1]))
     for ax, limit in zip(axes[1], response.limit_Nm, strict=True):
-        ax.axhline(limit, color="r", lw=0.8, ls="--")
+        ax.axhline(limit, color="r", lw=0.8, ls="--", label="torque limit")
         ax.axhline(-limit, color="r", lw=0.8, ls="--")
-    return text, [fig]
+    for ax in axes[0]:
+        _title_at_top(ax)
+    (error_handles, error_labels), (torque_handles, torque_labels) = (ax.get_legend_handles_labels()
+                                                                      for ax in axes[:, 0])
+    for ax in axes[:, 0]:
+        ax.get_legend().remove()  # one legend beside the axes, where no curve can run under it
+    fig.legend(error_handles + torque_handles, error_labels + torque_labels, loc="outside right upper", fontsize=8)
+    lines = {("error", j): line for (_, j), line in errors.items()} | {("torque", j): line for (_, j), line in
+                                                                        torques.items()}
+    set_moving(fig, lines.values())
+    return fig, lines
+
+
+def _keep_limits(fig, response, limits):
+    """Each axis at its kept limits (:func:`ledlib.ui.canvas.kept_limits`); one already there is left alone."""
+    if limits is None:
+        return
+    axes = np.reshape(fig.axes, (2, -1))
+    _set(axes[0, 0], "x", kept_limits(limits["x"], float(response.t[0]), float(response.t[-1])))  # shared by all
+    torque = np.vstack([response.torque_Nm, response.limit_Nm, -response.limit_Nm])
+    for row, values, kept in ((0, response.error_mrad, limits["error"]), (1, torque, limits["torque"])):
+        for ax, column, side in zip(axes[row], values.T, kept, strict=True):
+            _set(ax, "y", kept_limits(side, float(column.min()), float(column.max())))
+
+
+def _set(ax, axis, limits):
+    if getattr(ax, f"get_{axis}lim")() != limits:
+        getattr(ax, f"set_{axis}lim")(limits)
+
+
+def update_control_figure(fig, lines, response, limits):
+    """Redraw a :func:`draw_control` figure for a new response in place; False if it is an error.
+
+    >>> base = control_response("1", "pd-gravity", 1.0, 20.0, 0.0)
+    >>> fig, lines = draw_control(base)
+    >>> faster = control_response("1", "pd-gravity", 1.5, 20.0, 0.0)
+    >>> update_control_figure(fig, lines, faster, None), bool(lines["error", 2].get_xdata()[-1] < base.t[-1])
+    (True, True)
+    """
+    if response.error:
+        return False
+    for (kind, joint), line in lines.items():
+        line.set_data(response.t, (response.error_mrad if kind == "error" else response.torque_Nm)[:, joint - 1])
+    _keep_limits(fig, response, limits)
+    return True
 
 
 def control_panel(case="1", strategy="computed-torque-diagonal"):
@@ -170,5 +258,23 @@ def control_panel(case="1", strategy="computed-torque-diagonal"):
         "omega_rad_s": slider("ω", 20.0, 5.0, 40.0, 1.0, "rad/s"),
         "mismatch_pct": slider("model masses", 0.0, -50.0, 50.0, 5.0, "%"),
     }
-    return Panel(controls, compute=control_response, render=render_control, columns=2,
+    drawn, limits = {}, {}
+
+    def render(response):
+        if response.error:
+            drawn.clear()
+            return render_control(response)
+        if not drawn or not update_control_figure(drawn["fig"], drawn["lines"], response, limits or None):
+            drawn["fig"], drawn["lines"] = draw_control(response)
+            if not limits:  # the first figure drawn (the defaults') sets round limits to keep
+                nowhere = [(math.inf, -math.inf)] * response.error_mrad.shape[1]
+                _keep_limits(drawn["fig"], response, {"x": drawn["fig"].axes[0].get_xlim(), "error": nowhere,
+                                                      "torque": nowhere})
+                axes = np.reshape(drawn["fig"].axes, (2, -1))
+                limits.update(x=axes[0, 0].get_xlim(), error=[ax.get_ylim() for ax in axes[0]],
+                              torque=[ax.get_ylim() for ax in axes[1]])
+            _keep_limits(drawn["fig"], response, limits)
+        return control_text(response), [drawn["fig"]]
+
+    return Panel(controls, compute=control_response, render=render, columns=2,
                  title="the arm under control: strategy, speed, bandwidth and a wrong model")
