@@ -405,3 +405,48 @@ def test_eq15_table_is_the_printed_one_and_the_positions_reading_lists_eq27():
     positions = doc[doc.index("* **positions**"):doc.index("* **joints**")]
     assert "Eqs 19–27 and\n  30" in positions
     assert {eq for eq, v in pe.EQ27_32.items() if v[1] == "positions"} == {"27", "30"}
+
+
+# -- the one-sample twin of the generated code -------------------------------------------------
+def test_one_sample_is_evaluated_with_floats_and_agrees_with_the_array_code():
+    from ledlib import paper_arm
+
+    f = closed_form(paper_arm()).numeric()
+    rng = np.random.default_rng(7)
+    for q, qd, qdd in rng.uniform(-2, 2, (20, 3, 4)):
+        both = [np.stack([x, x]) for x in (q, qd, qdd)]  # two samples: the numpy code
+        np.testing.assert_allclose(f.inverse_dynamics(q, qd, qdd), f.inverse_dynamics(*both)[0], rtol=1e-13, atol=1e-13)
+        np.testing.assert_allclose(f.inertia_matrix(q[None]), f.inertia_matrix(both[0])[:1], rtol=1e-13, atol=1e-15)
+        np.testing.assert_allclose(f.velocity_terms(q, qd), f.velocity_terms(*both[:2])[1], rtol=1e-13, atol=1e-13)
+    assert f._function("velocity_terms")[2] is not None  # the twin exists: only cos and sin
+
+
+def test_one_sample_with_parameters_agrees_with_the_array_code():
+    from ledlib import paper_arm
+
+    m, l = sp.symbols("m1:5", positive=True), sp.symbols("l1:5", positive=True)
+    f = closed_form(paper_arm(masses=m, lengths=l)).numeric()
+    values = dict(l1=0.5, l2=0.4, l3=0.35, l4=0.15, m1=5.0, m2=4.0, m3=3.0, m4=1.5)
+    q, qd = np.array([0.1, -0.4, 0.8, 0.3]), np.array([1.0, -0.5, 0.2, 2.0])
+    one = f.velocity_terms(q, qd, **values)
+    two = f.velocity_terms(np.stack([q, q]), np.stack([qd, qd]), **values)[0]
+    np.testing.assert_allclose(one, two, rtol=1e-13, atol=1e-14)
+    assert one.shape == (4,) and f.gravity_terms(q[None], **values).shape == (1, 4)
+
+
+def test_one_sample_that_overflows_floats_gives_what_numpy_gives():
+    from ledlib import paper_arm
+
+    f = closed_form(paper_arm()).numeric()
+    q, qd = np.zeros(4), np.full(4, 1e200)  # qd² overflows: Python raises, numpy says inf
+    with np.errstate(all="ignore"):
+        np.testing.assert_array_equal(f.velocity_terms(q, qd), f.velocity_terms(np.stack([q, q]), np.stack([qd, qd]))[0])
+
+
+def test_code_calling_what_math_lacks_has_no_one_sample_twin():
+    from ledlib.symbolic.codegen import _compile
+
+    x = sp.Symbol("x")
+    function, source, one = _compile("f", [sp.sign(x) + sp.cos(x)], [(x,)], [])
+    assert one is None and "numpy.sign" in source  # math has no sign: numpy's code evaluates one sample too
+    assert function(np.array([[-2.0]]), [])[0].tolist() == [-1.0 + np.cos(-2.0)]

@@ -7,6 +7,10 @@ of samples that stay in cache.
 """
 
 
+import functools
+import math
+import re
+
 import numpy as np
 import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
@@ -16,6 +20,12 @@ from ..validate import joint_arrays, real_array
 
 #: Samples per block in the generated numpy code: temporaries of this size stay in cache.
 BLOCK = 4096
+
+
+@functools.cache
+def _upper_indices(n):
+    """``numpy.triu_indices(n)``, made once per n (it takes longer than evaluating D for one sample)."""
+    return np.triu_indices(n)
 
 
 class _Printer(NumPyPrinter):
@@ -57,33 +67,42 @@ class _Printer(NumPyPrinter):
 
 
 def _compile(name, outputs, arrays, parameters, program=None):
-    """Python source for ``name(*arrays, params) -> list of outputs``, and the function.
+    """Python source for ``name(*arrays, params) -> list of outputs``, the function, and its one-sample twin.
 
     With a :class:`~ledlib.symbolic.program.Program` the outputs are in its intermediates and the
     code is the program's lines they need; without one, common subexpressions are found by cse.
+    The twin runs the same lines on Python floats with :mod:`math` (for one sample numpy's
+    per-call cost is most of the time: ~0.5 µs an operation, against ~0.05 µs); it takes each
+    array as a sequence of floats, and is None when the code calls a function :mod:`math` lacks.
     """
     names = {}
-    lines = [f"def {name}({', '.join(f'a{k}' for k in range(len(arrays)))}, p):"]
+    head = f"({', '.join(f'a{k}' for k in range(len(arrays)))}, p):"
+    unpack, columns = [], []
     for k, symbols in enumerate(arrays):
         for j, s in enumerate(symbols):
             names[s] = f"a{k}_{j}"
-            lines.append(f"    a{k}_{j} = a{k}[..., {j}]")
-    for j, s in enumerate(parameters):
-        names[s] = f"p_{j}"
-        lines.append(f"    p_{j} = p[{j}]")
+            columns.append(f"    a{k}_{j} = a{k}[..., {j}]")
+        unpack.append(f"    {', '.join(names[s] for s in symbols)}, = a{k}")
+    params = [f"    p_{j} = p[{j}]" for j in range(len(parameters))]
+    names.update((s, f"p_{j}") for j, s in enumerate(parameters))
     if program is None:
         temps, outputs = sp.cse(outputs, symbols=sp.numbered_symbols("x", cls=sp.Dummy), optimizations="basic")
     else:
         temps = program.lines(outputs)
     names.update((t, f"x{k}") for k, (t, _) in enumerate(temps))
     printer = _Printer(names)
-    for t, e in temps:
-        lines.append(f"    {names[t]} = {printer.code(e)}")
-    lines.append(f"    return [{', '.join(printer.code(sp.sympify(e)) for e in outputs)}]")
-    source = "\n".join(lines)
+    body = [f"    {names[t]} = {printer.code(e)}" for t, e in temps]
+    body.append(f"    return [{', '.join(printer.code(sp.sympify(e)) for e in outputs)}]")
+    source = "\n".join([f"def {name}{head}", *columns, *params, *body])
     namespace = {"numpy": np}
     exec(compile(source, f"<ledlib.symbolic {name}>", "exec"), namespace)  # our own generated code
-    return namespace[name], source
+    calls = set(re.findall(r"numpy\.(\w+)", "\n".join(body)))
+    if not calls <= set(dir(math)):
+        return namespace[name], source, None
+    scalar = {"numpy": math}  # numpy.cos(x) in the lines is math.cos(x) here
+    exec(compile("\n".join([f"def {name}_one{head}", *unpack, *params, *body]), f"<ledlib.symbolic {name}_one>",
+                 "exec"), scalar)
+    return namespace[name], source, scalar[f"{name}_one"]
 
 
 class NumericClosedForm:
@@ -155,8 +174,8 @@ class NumericClosedForm:
             inputs = set().union(*arrays, (s for s, _ in steps))
             used = set().union(*(sp.sympify(e).free_symbols for e in [*outputs, *(e for _, e in steps)])) - inputs
             used = sorted(used, key=lambda s: s.name)
-            function, self.sources[kind] = _compile(kind, outputs, arrays, used, program)
-            self._functions[kind] = function, tuple(s.name for s in used)
+            function, self.sources[kind], one = _compile(kind, outputs, arrays, used, program)
+            self._functions[kind] = function, tuple(s.name for s in used), one
         return self._functions[kind]
 
     def _arrays(self, arrays, names):
@@ -198,8 +217,14 @@ class NumericClosedForm:
 
     def _evaluate(self, kind, arrays, names, values, width):
         arrays = self._arrays(arrays, names)
-        function, needed = self._function(kind)
+        function, needed, one = self._function(kind)
         params, shape = self._parameters(kind, needed, values, arrays[0].shape[:-1])
+        if one is not None and shape in ((), (1,)) and all(p.size == 1 for p in params):
+            floats = [x.reshape(-1).tolist() for x in arrays]  # one sample: Python floats and math
+            try:
+                return np.array(one(*floats, [float(p) for p in params]), dtype=float).reshape(*shape, width)
+            except (OverflowError, ValueError):  # float overflow or cos(inf): numpy's inf and nan, below
+                pass
         out = np.empty((*shape, width))
         if not shape:
             for k, column in enumerate(function(*arrays, params)):
@@ -256,7 +281,7 @@ class NumericClosedForm:
         n = self.n
         upper = self._evaluate("inertia_matrix", (q,), ("q",), parameters, n * (n + 1) // 2)
         D = np.empty((*upper.shape[:-1], n, n))
-        i, k = np.triu_indices(n)
+        i, k = _upper_indices(n)
         D[..., i, k] = upper
         D[..., k, i] = upper
         return D
