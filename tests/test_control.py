@@ -272,3 +272,22 @@ def test_a_mass_mismatched_model_reuses_the_compiled_form_scaled():
     q = np.zeros((1, 4))
     np.testing.assert_allclose(with_payload.gravity_terms(q),
                                mismatched_model(robot, 10.0, 1.0).gravity_terms(q), rtol=1e-12)
+
+
+def test_model_terms_of_a_fast_model_come_from_one_checked_call():
+    from ledlib.control.closed_loop import ModelTerms
+    from ledlib.control.model import fast_model
+
+    model = fast_model(paper_arm())
+    q, qd = np.array([[0.1, -0.3, 0.7, 0.2]]), np.array([[0.5, 1.0, -2.0, 0.3]])
+    calls = []
+    fused = model.coefficients
+    model.coefficients = lambda *a: (calls.append(1), fused(*a))[1]
+    terms = ModelTerms(model, q, qd)
+    D, h, C = terms.D, terms.h, terms.C
+    assert calls == [1]
+    np.testing.assert_array_equal(D, model.inertia_matrix(q))
+    np.testing.assert_array_equal(h, model.velocity_terms(q, qd))
+    np.testing.assert_array_equal(C, model.gravity_terms(q))
+    with pytest.raises(LedlibError, match="qd contains NaN"):
+        fused(q, qd * np.nan)

@@ -440,7 +440,8 @@ def test_one_sample_that_overflows_floats_gives_what_numpy_gives():
     f = closed_form(paper_arm()).numeric()
     q, qd = np.zeros(4), np.full(4, 1e200)  # qd² overflows: Python raises, numpy says inf
     with np.errstate(all="ignore"):
-        np.testing.assert_array_equal(f.velocity_terms(q, qd), f.velocity_terms(np.stack([q, q]), np.stack([qd, qd]))[0])
+        batch = f.velocity_terms(np.stack([q, q]), np.stack([qd, qd]))[0]
+        np.testing.assert_array_equal(f.velocity_terms(q, qd), batch)
 
 
 def test_code_calling_what_math_lacks_has_no_one_sample_twin():

@@ -27,6 +27,9 @@ from .model import fast_model, same_model
 class ModelTerms:
     """D, h, C of one model at the measured states of some rows, each computed on first use.
 
+    A model that gives all three in one call (``coefficients(q, qd)``, as a :class:`FastModel`
+    does, checking its inputs once) gives them all on the first use of any.
+
     Parameters
     ----------
     model : DynamicsModel
@@ -44,27 +47,32 @@ class ModelTerms:
     def __init__(self, model, q, qd):
         self.model, self.q, self.qd = model, q, qd
         self._D = self._h = self._C = None
+        self._fused = hasattr(model, "coefficients")
 
     @property
     def D(self):
         """D(q), (B, n, n), kg·m²."""
         if self._D is None:
-            self._D = self.model.inertia_matrix(self.q)
+            self._D = self._all()[0] if self._fused else self.model.inertia_matrix(self.q)
         return self._D
 
     @property
     def h(self):
         """h(q, q̇), (B, n), N·m."""
         if self._h is None:
-            self._h = self.model.velocity_terms(self.q, self.qd)
+            self._h = self._all()[1] if self._fused else self.model.velocity_terms(self.q, self.qd)
         return self._h
 
     @property
     def C(self):
         """C(q), (B, n), N·m (gravity)."""
         if self._C is None:
-            self._C = self.model.gravity_terms(self.q)
+            self._C = self._all()[2] if self._fused else self.model.gravity_terms(self.q)
         return self._C
+
+    def _all(self):
+        self._D, self._h, self._C = self.model.coefficients(self.q, self.qd)
+        return self._D, self._h, self._C
 
     def subset(self, rows):
         """The same terms for some of the rows (computed on the parent, then indexed).

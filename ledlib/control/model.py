@@ -103,6 +103,15 @@ class FastModel:
         """
         return self._scale * self._numeric.gravity_terms(q)
 
+    def coefficients(self, q, qd):
+        """D(q), h(q, q̇), C(q) at once: (N, n, n) kg·m², (N, n) and (N, n) N·m, for q, q̇ (N, n).
+
+        >>> from ledlib import paper_arm
+        >>> [x.shape for x in fast_model(paper_arm()).coefficients(np.zeros((2, 4)), np.zeros((2, 4)))]
+        [(2, 4, 4), (2, 4), (2, 4)]
+        """
+        return tuple(self._scale * x for x in self._numeric.coefficients(q, qd))
+
     def __repr__(self):
         return f"FastModel({self.robot!r})"
 

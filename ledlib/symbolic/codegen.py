@@ -216,7 +216,10 @@ class NumericClosedForm:
         return [arrays[p].reshape(()) if arrays[p].shape == (1,) else arrays[p] for p in needed], shape
 
     def _evaluate(self, kind, arrays, names, values, width):
-        arrays = self._arrays(arrays, names)
+        return self._run(kind, self._arrays(arrays, names), values, width)
+
+    def _run(self, kind, arrays, values, width):
+        """One method's generated code on checked joint arrays (:meth:`_arrays`): (width,) or (N, width)."""
         function, needed, one = self._function(kind)
         params, shape = self._parameters(kind, needed, values, arrays[0].shape[:-1])
         if one is not None and shape in ((), (1,)) and all(p.size == 1 for p in params):
@@ -278,13 +281,41 @@ class NumericClosedForm:
         >>> f.inertia_matrix([0, 0, 0, 0])[3].round(4).tolist()
         [0.0, 1.3333, 0.8333, 0.3333]
         """
+        return self._square(self._evaluate("inertia_matrix", (q,), ("q",), parameters, self.n * (self.n + 1) // 2))
+
+    def _square(self, upper):
+        """D (..., n, n) from its upper triangle (..., n (n + 1) / 2), row by row."""
         n = self.n
-        upper = self._evaluate("inertia_matrix", (q,), ("q",), parameters, n * (n + 1) // 2)
         D = np.empty((*upper.shape[:-1], n, n))
         i, k = _upper_indices(n)
         D[..., i, k] = upper
         D[..., k, i] = upper
         return D
+
+    def coefficients(self, q, qd, **parameters):
+        """D(q), h(q, q̇) and C(q) at once, the joint arrays checked once (a simulation step needs all three).
+
+        Returns
+        -------
+        D : numpy.ndarray, (n, n) or (N, n, n)
+            kg·m².
+        h, C : numpy.ndarray, (n,) or (N, n)
+            N·m.
+
+        Examples
+        --------
+        >>> from ledlib.symbolic import closed_form
+        >>> from ledlib import paper_arm
+        >>> f = closed_form(paper_arm()).numeric()
+        >>> q, qd = np.array([0.1, 0.2, 0.3, 0.4]), np.array([1.0, -1.0, 0.5, 2.0])
+        >>> D, h, C = f.coefficients(q, qd)
+        >>> bool(np.array_equal(D, f.inertia_matrix(q)) and np.array_equal(h, f.velocity_terms(q, qd)))
+        True
+        """
+        q, qd = self._arrays((q, qd), ("q", "qd"))
+        n = self.n
+        return (self._square(self._run("inertia_matrix", [q], parameters, n * (n + 1) // 2)),
+                self._run("velocity_terms", [q, qd], parameters, n), self._run("gravity_terms", [q], parameters, n))
 
     def velocity_terms(self, q, qd, **parameters):
         """h(q, q̇), paper eq 3 (Coriolis and centrifugal): (n,) or (N, n), N·m.
