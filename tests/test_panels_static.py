@@ -296,12 +296,13 @@ def test_panel_coalesces_a_burst_of_changes_into_one_redisplay_in_a_kernel(tmp_p
     nb = nbformat.v4.new_notebook()
     nb.cells = [nbformat.v4.new_code_cell(source) for source in [
         "from ledlib.ui.inertia_panels import link_inertia_panel\npanel = link_inertia_panel()\npanel",
+        "import time\ntime.sleep(2 * panel.show_delay_s)  # a quiet spell\n"
         "for m in [1.0, 2.0, 3.0, 4.0, 7.0]:\n    panel.controls['mass'].value = m\nshown = panel._shows",
         "import asyncio\nawait asyncio.sleep(0.5)\nprint(shown, panel._shows)\nprint(panel.output.outputs[0]['text'])",
     ]]
     NotebookClient(nb, timeout=120, kernel_name="python3").execute()
     text = nb.cells[2].outputs[0]["text"]
-    # the defaults and the first change shown at once; the four quick changes after it, once
+    # the defaults, and the first change after a quiet spell, shown at once; the four quick changes after it, once
     assert text.splitlines()[0] == "2 3"
     assert "7.0000" in text.rstrip().splitlines()[-1]  # with the last values (J_44 = m = 7 kg)
     (state,) = nb.metadata.widgets.values()
@@ -373,3 +374,23 @@ def test_control_panel_moves_its_curves_and_shows_what_a_new_figure_would(contro
     assert panel.figures[0] is fig and panel.result.error is None
     fresh = render_control(panel.result, limits=limits)[1][0]
     assert _picture(fig) == _picture(fresh) and figure_png(fig) == figure_png(fresh)
+
+
+@pytest.mark.parametrize("control, value", [("payload_kg", 3.0), ("move_time_factor", 0.6), ("l2", 0.55)])
+def test_sizing_panel_moves_its_figures_and_shows_what_new_ones_would(control, value):
+    from ledlib.ui import sizing_panels
+
+    panel = sizing_panels.sizing_panel()
+    figures = panel.figures
+    limits = [[(ax.get_xlim(), ax.get_ylim()) for ax in fig.axes] for fig in figures]
+    for fig in figures:
+        figure_png(fig)  # the background kept for the moving parts
+    panel.controls[control].value = value
+    assert panel.figures == figures and panel.result.error is None  # moved in place, not rebuilt
+    fresh = sizing_panels._moving_figures(panel.result.result)  # a new panel's figures
+    sizing_panels._keep_limits(fresh, panel.result.result, limits)
+    for fig, (new, _) in zip(figures, fresh, strict=True):
+        assert [ax.get_title() for ax in fig.axes] == [ax.get_title() for ax in new.axes]
+        assert [[t.get_text() for t in ax.get_legend().get_texts()] for ax in fig.axes] == \
+               [[t.get_text() for t in ax.get_legend().get_texts()] for ax in new.axes]
+        assert figure_png(fig) == figure_png(new)

@@ -24,7 +24,8 @@ def set_moving(fig, artists):
 
     Moving artists are drawn in order of their ``zorder`` over everything else, so include a
     legend that must stay above moving lines. Changing one of them does not mark the figure
-    stale (matplotlib's ``animated`` artists), so the background is kept.
+    stale (matplotlib's ``animated`` artists), so the background is kept; a moving legend's
+    texts move with it (new labels are drawn over the kept background too).
 
     Parameters
     ----------
@@ -39,10 +40,17 @@ def set_moving(fig, artists):
     >>> (line,) = fig.subplots().plot([0, 1], [0, 1])
     >>> set_moving(fig, [line]); line.get_animated()
     True
+    >>> set_moving(fig, [line, fig.axes[0].legend(["y = x"])]); _ = figure_png(fig)
+    >>> fig.axes[0].get_legend().get_texts()[0].set_text("y = 1 - x"); fig.stale
+    False
     """
+    from matplotlib.legend import Legend
     artists = list(artists)
     for artist in artists:
         artist.set_animated(True)
+        if isinstance(artist, Legend):  # drawn by the legend: they need not be named, only kept from staling
+            for text in artist.get_texts():
+                text.set_animated(True)
     _MOVING[fig] = sorted(artists, key=lambda artist: artist.get_zorder())
     _BACKGROUND.pop(fig, None)
 
@@ -91,6 +99,7 @@ def figure_png(fig, dpi=100):
         if moving and background is not None and background[0] == size and not fig.stale:
             canvas.restore_region(background[1])
         else:
+            _from_the_grid(fig)
             canvas.draw()  # everything but the moving artists; the layout engine runs here
             if moving:
                 _BACKGROUND[fig] = (size, canvas.copy_from_bbox(fig.bbox))
@@ -106,6 +115,24 @@ def figure_png(fig, dpi=100):
             fig.dpi = kept
             _BACKGROUND.pop(fig, None)
     return buffer.getvalue()
+
+
+def _from_the_grid(fig):
+    """Put the axes of a figure with a layout engine back where their grid places them.
+
+    The layout engine measures titles and legends where the axes now are and moves the axes to
+    fit them (two passes, not to convergence), so a figure laid out before starts elsewhere than
+    a new one and may end a fraction of a pixel apart; from the grid, the same figure always
+    looks the same.
+    """
+    from matplotlib.layout_engine import PlaceHolderLayoutEngine
+    if fig.get_layout_engine() is None or isinstance(fig.get_layout_engine(), PlaceHolderLayoutEngine):
+        return  # the axes stay where they are
+    for ax in fig.axes:
+        spec = ax.get_subplotspec()
+        if spec is not None and ax.get_in_layout():
+            ax.set_position(spec.get_position(fig))
+            ax.set_in_layout(True)  # set_position takes an axes out of the layout
 
 
 def figures_png(figures, dpi=100):

@@ -11,6 +11,7 @@ reuses the compute, the controls and the report's figures.
 """
 
 import functools
+import math
 from dataclasses import dataclass
 
 import ipywidgets
@@ -27,7 +28,17 @@ from ..sizing.command import DEFAULT_CATALOG, DEFAULT_ROBOT
 from ..sizing.report import selection_table, shown_path
 from ..sizing.structure_file import load_structure
 from ..sizing.trajectory import trajectory_from_case
-from ..viz.sizing import plot_gear_load, plot_margins, plot_mass_history, plot_operating_points
+from ..viz.sizing import (
+    gear_load_extent,
+    operating_points_extent,
+    plot_gear_load,
+    plot_margins,
+    plot_mass_history,
+    plot_operating_points,
+    update_gear_load,
+    update_operating_points,
+)
+from .canvas import kept_limits, set_moving
 from .panel import Panel, slider
 
 
@@ -152,13 +163,7 @@ def report_figures(result):
     >>> [caption.split(":")[0] for caption, _ in report_figures(r)]
     ['Operating points', 'Gear load', 'Margins', 'Mass loop']
     """
-    n = len(result.selections)
-    points = Figure(figsize=(3.4 * n, 3.4), layout="constrained")
-    for ax, series, sel in zip(points.subplots(1, n), result.series, result.selections, strict=True):
-        plot_operating_points(ax, series, sel)
-    loads = Figure(figsize=(3.4 * n, 3.2), layout="constrained")
-    for ax, series, sel in zip(loads.subplots(1, n), result.series, result.selections, strict=True):
-        plot_gear_load(ax, series, sel)
+    (points, _), (loads, _) = _joint_figures(result)
     margins = Figure(figsize=(9, 2.8), layout="constrained")
     if any(sel.checks for sel in result.selections):
         plot_margins(margins.subplots(), result.selections)
@@ -171,6 +176,63 @@ def report_figures(result):
             ("Mass loop: the drive masses the arm carried, round by round", loop)]
 
 
+#: The panel's figures, per joint: what each draws, how it moves to another sizing, how far it reaches.
+_KINDS = ((plot_operating_points, update_operating_points, operating_points_extent, 4.0),
+          (plot_gear_load, update_gear_load, gear_load_extent, 4.0))
+
+
+def _joint_figures(result):
+    """The operating-points and gear-load figures, one axes per joint: [(figure, artists per axes)] * 2."""
+    n = len(result.selections)
+    drawn = []
+    for plot, _, _, height in _KINDS:
+        fig = Figure(figsize=(3.4 * n, height), layout="constrained")
+        drawn.append((fig, [plot(ax, series, sel) for ax, series, sel
+                            in zip(fig.subplots(1, n), result.series, result.selections, strict=True)]))
+    return drawn
+
+
+def _moving_figures(result):
+    """:func:`_joint_figures` with what follows the sliders (curves, lines, titles, legends) marked to move."""
+    drawn = _joint_figures(result)
+    for fig, parts in drawn:
+        set_moving(fig, [*(a for artists in parts for a in artists), *(ax.title for ax in fig.axes),
+                         *(ax.get_legend() for ax in fig.axes if ax.get_legend())])
+    return drawn
+
+
+def _keep_limits(drawn, result, limits):
+    """Each axes at its kept limits (:func:`ledlib.ui.canvas.kept_limits`); one already there is left alone."""
+    for (fig, _), (*_, extent, _), kept_axes in zip(drawn, _KINDS, limits, strict=True):
+        for ax, series, sel, kept in zip(fig.axes, result.series, result.selections, kept_axes, strict=True):
+            for axis, side, (low, high) in zip("xy", kept, extent(series, sel), strict=True):
+                new = kept_limits(side, low, high)
+                if getattr(ax, f"get_{axis}lim")() != new:
+                    getattr(ax, f"set_{axis}lim")(new)
+
+
+def _update(drawn, result):
+    """Move the panel's figures to another sizing in place; False (a new drawing is needed) if a part differs."""
+    return all(update(ax, artists, series, sel)
+               for (fig, parts), (_, update, *_) in zip(drawn, _KINDS, strict=True)
+               for ax, artists, series, sel in zip(fig.axes, parts, result.series, result.selections, strict=True))
+
+
+def sizing_text(response):
+    """The panel's text of a :func:`sizing_response`: the loop's status and the selection table.
+
+    >>> sizing_text(SizingResponse(error="point 7 is out of reach"))
+    'cannot size: point 7 is out of reach'
+    """
+    if response.error:
+        return f"cannot size: {response.error}"
+    result = response.result
+    table = response.table[["joint", "peak_torque_Nm", "rms_torque_Nm", "gear", "motor", "drive_mass_kg",
+                               "tightest_margin", "tightest_check"]]
+    text = result.status + "\n" + table.to_string(index=False, float_format=lambda x: f"{x:.3g}")
+    return text + "".join(f"\njoint {s.joint}: {s.reason}" for s in result.selections if not s.feasible)
+
+
 def render_sizing(response):
     """Text (selection table and the loop's status) and two figures of a :func:`sizing_response`.
 
@@ -180,14 +242,8 @@ def render_sizing(response):
     ('cannot size: point 7 is out of reach', [])
     """
     if response.error:
-        return f"cannot size: {response.error}", []
-    result = response.result
-    table = response.table[["joint", "peak_torque_Nm", "rms_torque_Nm", "gear", "motor", "drive_mass_kg",
-                               "tightest_margin", "tightest_check"]]
-    text = result.status + "\n" + table.to_string(index=False, float_format=lambda x: f"{x:.3g}")
-    text += "".join(f"\njoint {s.joint}: {s.reason}" for s in result.selections if not s.feasible)
-    figures = [fig for _, fig in report_figures(result)[:2]]
-    return text, figures
+        return sizing_text(response), []
+    return sizing_text(response), [fig for fig, _ in _joint_figures(response.result)]
 
 
 def sizing_panel(material="aluminium_6061", safety=1.5):
@@ -207,7 +263,24 @@ def sizing_panel(material="aluminium_6061", safety=1.5):
     >>> panel.result.table["gear"].tolist()[1]
     'CSG-25-160-2UH'
     """
-    return Panel(sizing_controls(sizing_inputs()[0], material, safety), compute=sizing_response, render=render_sizing,
+    drawn, limits = [], []
+
+    def render(response):
+        """The figures moved in place (their curves, labels and titles over kept axes) or drawn anew."""
+        if response.error:
+            drawn.clear()
+            return render_sizing(response)
+        result = response.result
+        if not drawn or not _update(drawn, result):
+            drawn[:] = _moving_figures(result)
+            if not limits:  # the defaults' figures set round limits to keep
+                nowhere = [[((math.inf, -math.inf),) * 2] * len(fig.axes) for fig, _ in drawn]
+                _keep_limits(drawn, result, nowhere)
+                limits[:] = [[(ax.get_xlim(), ax.get_ylim()) for ax in fig.axes] for fig, _ in drawn]
+        _keep_limits(drawn, result, limits)
+        return sizing_text(response), [fig for fig, _ in drawn]
+
+    return Panel(sizing_controls(sizing_inputs()[0], material, safety), compute=sizing_response, render=render,
                  columns=3, title="size the paper arm's drives: change the design and watch the selection")
 
 

@@ -53,19 +53,118 @@ def plot_operating_points(ax, series, selection):
     for k, cycle in enumerate(series):
         artists.append(ax.scatter(np.abs(cycle["motor_speed_rpm"]), np.abs(cycle["motor_torque_Nm"]), s=4,
                                   color=CYCLE_COLORS[k % 4], label=cycle["cycle"], alpha=0.6))
-    for key, style, label in (("motor_peak_torque", dict(color="C3", lw=1.5), "peak torque"),
-                              ("motor_rms_torque", dict(color="k", lw=1.5), "continuous torque")):
-        limit = checks[key].limit
-        if np.isfinite(limit) and np.isfinite(speed):
-            artists += ax.plot([0, speed, speed], [limit, limit, 0], **style, label=f"{label} {limit:.3g} N·m")
+    for _, style, label, limit in _envelope(checks):
+        artists += ax.plot([0, speed, speed], [limit, limit, 0], **style, label=f"{label} {limit:.3g} N·m")
     artists.append(ax.axhline(selection.motor_rms_torque_Nm, color="k", ls="--", lw=0.8,
                               label=f"RMS {selection.motor_rms_torque_Nm:.3g} N·m"))
-    ax.set(xlabel="motor speed |n_m| (rpm)", ylabel="motor torque |T_m| (N·m)",
-           title=f"joint {selection.joint}: {selection.motor}\nvia {selection.gear}")
+    ax.set(xlabel="motor speed |n_m| (rpm)", ylabel="motor torque |T_m| (N·m)", title=_motor_title(selection))
     ax.set_xlim(left=0)
     ax.set_ylim(bottom=0)
-    ax.legend(fontsize=7, loc="upper right")
+    _legend_below(ax)
     return artists
+
+
+def _legend_below(ax):
+    """The axes' legend under its x label, where no line runs under it.
+
+    Placed a fixed distance (28 pt) below the axes rather than a fraction of their height, so
+    a layout engine that makes room for it reaches the same layout from any starting point.
+    """
+    from matplotlib.transforms import offset_copy
+    ax.legend(fontsize=7, loc="upper center", ncol=2, bbox_to_anchor=(0.5, 0),
+              bbox_transform=offset_copy(ax.transAxes, ax.figure, y=-28, units="points"))
+
+
+def _motor_title(selection):
+    return f"joint {selection.joint}: {selection.motor}\nvia {selection.gear}"
+
+
+def _envelope(checks):
+    """The motor's envelope lines to draw: (key, style, label, limit) where limit and speed limit are finite."""
+    speed = checks["motor_speed"].limit
+    return [(key, style, label, checks[key].limit)
+            for key, style, label in (("motor_peak_torque", dict(color="C3", lw=1.5), "peak torque"),
+                                      ("motor_rms_torque", dict(color="k", lw=1.5), "continuous torque"))
+            if np.isfinite(checks[key].limit) and np.isfinite(speed)]
+
+
+def update_operating_points(ax, artists, series, selection):
+    """Move what :func:`plot_operating_points` drew to another sizing of the same joint, in place.
+
+    The cycles' points, the envelope, the RMS line, their labels in the legend and the title
+    follow; the axes' limits are left to the caller. Only possible when the drawing has the
+    same parts (as many cycles, the same envelope lines, a feasible pair).
+
+    Returns
+    -------
+    bool
+        False (nothing changed) when the drawing would have other parts.
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> from ledlib.sizing import case_trajectories, load_catalog, load_structure, size_arm
+    >>> s, heavy = load_structure(), load_structure().with_payload(3.0)
+    >>> light, loaded = (size_arm(a, case_trajectories(a.robot), load_catalog()) for a in (s, heavy))
+    >>> ax = Figure().subplots()
+    >>> drawn = plot_operating_points(ax, light.series[1], light.selections[1])
+    >>> update_operating_points(ax, drawn, loaded.series[1], loaded.selections[1])
+    True
+    >>> ax.get_title() == f"joint 2: {loaded.selections[1].motor}\\nvia {loaded.selections[1].gear}"
+    True
+    """
+    if not selection.checks:
+        return False
+    checks = _checks(selection)
+    envelope = _envelope(checks)
+    if len(artists) != len(series) + len(envelope) + 1 or not all(
+            _styled(line, style) for line, (_, style, _, _) in zip(artists[len(series):-1], envelope, strict=True)):
+        return False
+    speed = checks["motor_speed"].limit
+    for scatter, cycle in zip(artists, series, strict=False):  # the cycles come first
+        scatter.set_offsets(np.column_stack([np.abs(cycle["motor_speed_rpm"]), np.abs(cycle["motor_torque_Nm"])]))
+    for line, (_, _, label, limit) in zip(artists[len(series):-1], envelope, strict=True):
+        line.set_data([0, speed, speed], [limit, limit, 0])
+        line.set_label(f"{label} {limit:.3g} N·m")
+    artists[-1].set_ydata([selection.motor_rms_torque_Nm] * 2)
+    artists[-1].set_label(f"RMS {selection.motor_rms_torque_Nm:.3g} N·m")
+    ax.title.set_text(_motor_title(selection))
+    _relabel(ax)
+    return True
+
+
+def operating_points_extent(series, selection):
+    """How far :func:`plot_operating_points` reaches: ((0, largest speed rpm), (0, largest torque N·m)).
+
+    The cycles' points, the envelope drawn and the RMS line; what is not finite is left out.
+
+    Examples
+    --------
+    >>> from ledlib.sizing import case_trajectories, load_catalog, load_structure, size_arm
+    >>> s = load_structure()
+    >>> r = size_arm(s, case_trajectories(s.robot), load_catalog())
+    >>> (_, speed), (_, torque) = operating_points_extent(r.series[1], r.selections[1])
+    >>> bool(speed >= max(abs(c["motor_speed_rpm"]).max() for c in r.series[1]))
+    True
+    """
+    checks = _checks(selection)
+    envelope = _envelope(checks) if selection.checks else []
+    speeds = [np.abs(c["motor_speed_rpm"]).max() for c in series] + [checks["motor_speed"].limit] * bool(envelope)
+    torques = ([np.abs(c["motor_torque_Nm"]).max() for c in series] + [limit for *_, limit in envelope]
+               + [selection.motor_rms_torque_Nm] * bool(selection.checks))
+    return (0.0, _largest(speeds)), (0.0, _largest(torques))
+
+
+def _largest(values):
+    """The largest finite value, 0.0 when there is none."""
+    finite = [float(v) for v in values if np.isfinite(v)]
+    return max(finite, default=0.0)
+
+
+def _relabel(ax):
+    """The legend's texts to its handles' labels (the legend lists them in the order it was made with)."""
+    for text, label in zip(ax.get_legend().get_texts(), ax.get_legend_handles_labels()[1], strict=True):
+        text.set_text(label)
 
 
 def plot_gear_load(ax, series, selection):
@@ -95,17 +194,86 @@ def plot_gear_load(ax, series, selection):
     for k, cycle in enumerate(series):
         artists += ax.plot(cycle["t_s"], np.abs(cycle["gear_torque_Nm"]), color=CYCLE_COLORS[k % 4], lw=1,
                            label=cycle["cycle"])
+    for value, label, style in _gear_lines(checks):
+        artists.append(ax.axhline(value, label=label, **style))
+    ax.set(xlabel="t (s)", ylabel="|T| at the gear (N·m)", title=f"joint {selection.joint}: {selection.gear}")
+    ax.set_ylim(bottom=0)
+    _legend_below(ax)
+    return artists
+
+
+def _styled(line, style):
+    """Whether a line was drawn with this style (its colour and line style): the same part of a drawing."""
+    return line.get_color() == style["color"] and line.get_linestyle() == {":": ":", None: "-"}[style.get("ls")]
+
+
+def _gear_lines(checks):
+    """The gear's lines, (value N·m, label, style): each finite limit (solid), then what is needed of it (dotted)."""
+    lines = []
     for key, color, name in (("gear_repeated_peak", "C3", "T_R"), ("gear_momentary_peak", "C4", "T_M"),
                              ("gear_average_torque", "C2", "T_A")):
         check = checks[key]
         if np.isfinite(check.limit):
-            artists.append(ax.axhline(check.limit, color=color, lw=1.2, label=f"{name} {check.limit:.3g} N·m"))
-        artists.append(ax.axhline(check.required, color=color, lw=1, ls=":",
-                                  label=f"needed {check.required:.3g} N·m"))
-    ax.set(xlabel="t (s)", ylabel="|T| at the gear (N·m)", title=f"joint {selection.joint}: {selection.gear}")
-    ax.set_ylim(bottom=0)
-    ax.legend(fontsize=7, loc="upper right", ncol=2)
-    return artists
+            lines.append((check.limit, f"{name} {check.limit:.3g} N·m", dict(color=color, lw=1.2)))
+        lines.append((check.required, f"needed {check.required:.3g} N·m", dict(color=color, lw=1, ls=":")))
+    return lines
+
+
+def update_gear_load(ax, artists, series, selection):
+    """Move what :func:`plot_gear_load` drew to another sizing of the same joint, in place.
+
+    The cycles' curves, the limits and what the cycles need of them, their labels in the
+    legend and the title follow; the axes' limits are left to the caller.
+
+    Returns
+    -------
+    bool
+        False (nothing changed) when the drawing would have other parts.
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> from ledlib.sizing import case_trajectories, load_catalog, load_structure, size_arm
+    >>> s = load_structure()
+    >>> r = size_arm(s, case_trajectories(s.robot), load_catalog())
+    >>> ax = Figure().subplots()
+    >>> drawn = plot_gear_load(ax, r.series[2], r.selections[2])
+    >>> update_gear_load(ax, drawn, r.series[2], r.selections[2]), update_gear_load(ax, drawn[1:], r.series[2],
+    ...                                                                              r.selections[2])
+    (True, False)
+    """
+    if not selection.checks:
+        return False
+    lines = _gear_lines(_checks(selection))
+    if len(artists) != len(series) + len(lines) or not all(
+            _styled(line, style) for line, (_, _, style) in zip(artists[len(series):], lines, strict=True)):
+        return False
+    for line, cycle in zip(artists, series, strict=False):  # the cycles come first
+        line.set_data(cycle["t_s"], np.abs(cycle["gear_torque_Nm"]))
+    for line, (value, label, _) in zip(artists[len(series):], lines, strict=True):
+        line.set_ydata([value, value])
+        line.set_label(label)
+    ax.title.set_text(f"joint {selection.joint}: {selection.gear}")
+    _relabel(ax)
+    return True
+
+
+def gear_load_extent(series, selection):
+    """How far :func:`plot_gear_load` reaches: ((first t s, last t s), (0, largest torque N·m)).
+
+    Examples
+    --------
+    >>> from ledlib.sizing import case_trajectories, load_catalog, load_structure, size_arm
+    >>> s = load_structure()
+    >>> r = size_arm(s, case_trajectories(s.robot), load_catalog())
+    >>> (t0, t1), (_, torque) = gear_load_extent(r.series[2], r.selections[2])
+    >>> t0, bool(torque > 0)
+    (0.0, True)
+    """
+    times = np.concatenate([c["t_s"] for c in series])
+    lines = [value for value, *_ in _gear_lines(_checks(selection))] if selection.checks else []
+    return ((float(times.min()), float(times.max())),
+            (0.0, _largest([np.abs(c["gear_torque_Nm"]).max() for c in series] + lines)))
 
 
 def plot_margins(ax, selections, clip=3.0):
