@@ -95,6 +95,21 @@ def test_kinetic_energy_from_every_links_motion(case):
     assert abs(K - kinetic_energy(robot, q, qd)) <= FD_RTOL * max(scale, 1e-12)
 
 
+@given(robots_and_states(batch=3), st.data())
+def test_inertia_diagonals_of_many_mass_sets_are_each_robots_own(case, data):
+    # one kinematics, the masses of another random robot of as many links: U made once serves both
+    from ledlib.dynamics.lagrange_euler import inertia_diagonals
+
+    robot, q, _, _ = case
+    other = data.draw(robots(min_links=len(robot.links), max_links=len(robot.links)), label="masses")
+    moved = Manipulator([link.replace(mass=o.mass, com=o.com, inertia=o.inertia)
+                         for link, o in zip(robot.links, other.links, strict=True)], gravity=robot.gravity)
+    both = inertia_diagonals(robot.chain(), q, np.stack([robot.chain().J, moved.chain().J]))
+    for k, each in enumerate((robot, moved)):
+        D = each.inertia_matrix(q)
+        assert_close_rel(both[..., k], np.diagonal(D, axis1=1, axis2=2), 1e-12, what=f"D_jj of mass set {k}")
+
+
 # -- L-E against N-E --------------------------------------------------------------------------
 @given(robots_and_states())
 def test_lagrange_euler_equals_newton_euler(case):

@@ -81,6 +81,16 @@ def inertia_matrix(chain, q):
     return _trace_products(U, U @ chain.J[None, :, None])
 
 
+def inertia_diagonals(chain, q, pseudo_inertias):
+    """D_jj(q) of the chain's kinematics with each of K sets of pseudo-inertias: (N, n, K), kg·m².
+
+    D is linear in the J_i, so the U_ij are made once for all K sets (``pseudo_inertias``
+    (K, n, 4, 4), each set lumped as ``chain.J`` is): ``D_jj = Σ_{i≥j} Tr(U_ij J_i U_ij^T)``.
+    """
+    U = u_matrices(chain, q)
+    return np.einsum("nijab,kibc,nijac->njk", U, pseudo_inertias, U, optimize=True)
+
+
 def christoffel(chain, q):
     """h_ikm: (N, n, n, n), ``[:, i-1, k-1, m-1]``, kg·m² (paper eq 3)."""
     T, delta = joint_operators(chain, chain.frames(q))

@@ -21,7 +21,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..dynamics import lagrange_euler
 from ..errors import LedlibError
+from ..model.manipulator import SAMPLE_BLOCK
 from .structure import body_columns
 
 
@@ -97,5 +99,8 @@ def load_columns(structure, trajectory, robot=None):
         raise LedlibError(f"trajectory {trajectory.name!r} has {trajectory.n} joints; the robot has {robots[0].n}")
     q, qd, qdd = trajectory.q, trajectory.qd, trajectory.qdd
     torque = np.stack([r.inverse_dynamics(q, qd, qdd, method="newton-euler") for r in robots], axis=-1)
-    inertia = np.stack([np.diagonal(r.inertia_matrix(q), axis1=-2, axis2=-1) for r in robots], axis=-1)
+    # the unit robots differ only in their masses: one kinematics, K sets of pseudo-inertias
+    J = np.stack([r.chain().J for r in robots])
+    inertia = robots[0].chain().in_blocks(lambda chain, q: lagrange_euler.inertia_diagonals(chain, q, J), [q],
+                                          SAMPLE_BLOCK)
     return LoadColumns(names, torque, inertia)
