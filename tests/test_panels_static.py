@@ -358,6 +358,17 @@ def test_in_place_updates_refuse_a_drawing_of_another_size():
         update_vector(bars, [1.0, 2.0, 3.0])
 
 
+def test_control_panel_error_axes_do_not_magnify_rounding():
+    """A perfect model tracks to rounding: its error axes stay at the floor (±0.01 mrad), the curves flat."""
+    from ledlib.ui.control_panels import ERROR_FLOOR_MRAD, control_panel
+
+    panel = control_panel(strategy="computed-torque")
+    assert np.abs(panel.result.error_mrad).max() < 1e-3 * ERROR_FLOOR_MRAD
+    for ax in panel.figures[0].axes[:4]:
+        low, high = ax.get_ylim()
+        assert -2 * ERROR_FLOOR_MRAD <= low <= -ERROR_FLOOR_MRAD and ERROR_FLOOR_MRAD <= high <= 2 * ERROR_FLOOR_MRAD
+
+
 @pytest.mark.parametrize("control, value", [("omega_rad_s", 30.0), ("speed", 1.5), ("strategy", "pd")])
 def test_control_panel_moves_its_curves_and_shows_what_a_new_figure_would(control, value):
     from ledlib.ui.control_panels import control_panel, render_control

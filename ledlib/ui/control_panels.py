@@ -198,14 +198,20 @@ def draw_control(response):
     return fig, lines
 
 
+#: The error axes reach at least ±this, mrad: a joint tracked to rounding (1e-6 mrad) draws a flat line,
+#: not its integration noise magnified to fill the axes (and redrawn whole at every change of it).
+ERROR_FLOOR_MRAD = 0.01
+
+
 def _keep_limits(fig, response, limits):
     """Each axis at its kept limits (:func:`ledlib.ui.canvas.kept_limits`); one already there is left alone."""
     if limits is None:
         return
     axes = np.reshape(fig.axes, (2, -1))
     _set(axes[0, 0], "x", kept_limits(limits["x"], float(response.t[0]), float(response.t[-1])))  # shared by all
+    error = np.vstack([response.error_mrad, np.full((2, response.error_mrad.shape[1]), ERROR_FLOOR_MRAD) * [[-1], [1]]])
     torque = np.vstack([response.torque_Nm, response.limit_Nm, -response.limit_Nm])
-    for row, values, kept in ((0, response.error_mrad, limits["error"]), (1, torque, limits["torque"])):
+    for row, values, kept in ((0, error, limits["error"]), (1, torque, limits["torque"])):
         for ax, column, side in zip(axes[row], values.T, kept, strict=True):
             _set(ax, "y", kept_limits(side, float(column.min()), float(column.max())))
 
