@@ -256,6 +256,29 @@ def test_in_a_kernel_a_burst_of_changes_is_sized_once_with_its_last_value(monkey
     assert app.progress.layout.visibility == "hidden"
 
 
+def test_in_a_kernel_a_change_after_a_quiet_spell_is_sized_at_once_and_the_rest_of_its_burst_once(monkeypatch):
+    import ledlib.ui.sizing_app
+
+    monkeypatch.setattr(ledlib.ui.sizing_app, "in_kernel", lambda: True)
+    app = sizing_app()
+    payload, sized = control(app, ipywidgets.FloatSlider, "payload"), []
+    refresh = app.refresh
+    app.refresh = lambda: (sized.append(payload.value), refresh())
+
+    async def burst():
+        await asyncio.sleep(app.settle_s + 0.05)  # quiet since the first sizing
+        for value in (1.0, 2.0, 3.0):
+            payload.value = value
+            if value == 1.0:
+                assert sized == [1.0]  # sized before the next change arrives
+        await asyncio.sleep(app.settle_s + 0.1)
+
+    asyncio.run(burst())
+    assert sized == [1.0, 3.0]
+    assert app.response.result.selections[1].motor == sizing_response(
+        "aluminium_6061", 0.40, 0.35, payload_kg=3.0).result.selections[1].motor
+
+
 def test_an_event_loop_that_is_not_a_kernels_sizes_at_once():
     """Outside a kernel (here a plain asyncio loop, as Playwright's tests leave one running) nothing waits on it."""
     app = sizing_app()

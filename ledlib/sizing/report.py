@@ -189,8 +189,9 @@ def report_html(result, figures=(), inputs=None, title="Actuator sizing report")
     Parameters
     ----------
     result : SizingResult
-    figures : sequence of (str, matplotlib.figure.Figure)
-        Caption and figure, embedded as base64 PNG in this order.
+    figures : sequence of (str, matplotlib.figure.Figure or str)
+        Caption and figure, embedded as base64 PNG in this order; a figure already drawn may be
+        given as its PNG (:func:`figure_png`'s text).
     inputs : dict of str to str, optional
         What was sized (robot, workcell, trajectories, catalog...), listed first.
 
@@ -230,7 +231,8 @@ def report_html(result, figures=(), inputs=None, title="Actuator sizing report")
     if result.history:
         parts.append("<h2>The mass loop</h2>" + _table_html(history_table(result)))
     for caption, fig in figures:
-        parts.append(f"<figure><img alt=\"{esc(caption)}\" src=\"data:image/png;base64,{figure_png(fig)}\">"
+        png = fig if isinstance(fig, str) else figure_png(fig)
+        parts.append(f"<figure><img alt=\"{esc(caption)}\" src=\"data:image/png;base64,{png}\">"
                      f"<figcaption>{esc(caption)}</figcaption></figure>")
     parts.append("<h2>Assumptions</h2><ul>" + "".join(f"<li>{esc(n)}</li>" for n in result.notes) + "</ul>")
     parts.append("<p class=\"note\">Checks: " + "; ".join(esc(what) for _, what, _ in CHECKS) + ".</p></body></html>\n")

@@ -17,7 +17,9 @@ import asyncio
 import base64
 import html
 import io
+import math
 import shlex
+import time
 
 import ipywidgets
 import numpy as np
@@ -124,7 +126,7 @@ def selection_html(table):
 
 
 def figure_html(figure, caption):
-    """A matplotlib figure as ``<div class="ledlib-figure"><img src="data:image/png;base64,...">``.
+    """A matplotlib figure (or its PNG as base64 text) as ``<div class="ledlib-figure"><img src="data:...">``.
 
     Examples
     --------
@@ -133,7 +135,7 @@ def figure_html(figure, caption):
     '<div class="ledlib-figure"><img alt="empty" src="data:image/png;base64,iVBO'
     """
     return (f'<div class="ledlib-figure"><img alt="{html.escape(caption)}" src="data:image/png;base64,'
-            f'{figure_png(figure)}"><div>{html.escape(caption)}</div></div>')
+            f'{figure if isinstance(figure, str) else figure_png(figure)}"><div>{html.escape(caption)}</div></div>')
 
 
 def downloads_html(csv_text, report_page):
@@ -188,8 +190,8 @@ def size_command(values, file_lengths_m):
 class SizingApp(ipywidgets.VBox):
     """The app: file choices and design controls above, the status line, selection, figure and downloads below.
 
-    Every change re-sizes (a few seconds, with a progress bar: sizing, figures and report, the
-    figure shown) and replaces the table, the figure and both downloads; a change of robot file
+    Every change re-sizes (about a second, with a progress bar: sizing, the figure, the report)
+    and replaces the table, the figure and both downloads, in that order; a change of robot file
     first sets the lengths and the material to the file's. Use :func:`sizing_app` to build one.
 
     Parameters
@@ -197,7 +199,8 @@ class SizingApp(ipywidgets.VBox):
     controls : dict of str to ipywidgets.ValueWidget
         :func:`sizing_response`'s arguments → their controls (``robot_file`` and ``catalog`` first).
     settle_s : float
-        In a kernel, how long a change waits for the next before the sizing runs, s.
+        In a kernel, a change less than this after the last sizing waits this long for the next
+        before the sizing runs, s (a change after a quiet spell is sized at once).
 
     Attributes
     ----------
@@ -219,7 +222,7 @@ class SizingApp(ipywidgets.VBox):
         self.progress = ipywidgets.IntProgress(min=0, max=3, description="updating (step)",
                                                style={"description_width": "initial"})
         self.response, self.csv_text, self.report_page = None, "", ""
-        self.settle_s, self._holding, self._pending = settle_s, False, None
+        self.settle_s, self._holding, self._pending, self._sized_at = settle_s, False, None, -math.inf
         files = ipywidgets.HBox([controls["robot_file"], controls["catalog"]])
         design = [controls[name] for name in controls if name not in ("robot_file", "catalog")]
         grid = ipywidgets.HBox([ipywidgets.VBox(design[k:k + 3]) for k in range(0, len(design), 3)])
@@ -265,11 +268,13 @@ class SizingApp(ipywidgets.VBox):
         self.progress.layout.visibility = "visible"
 
     def _changed(self, change=None):
-        """A value changed: size once the changes settle (a burst of arrow keys is sized once, with its last values).
+        """A value changed: size now, or once the changes settle (the rest of a burst of arrow keys, once).
 
-        In a kernel the sizing waits :attr:`settle_s` for the next change on the kernel's event
-        loop; elsewhere (plain Python, pytest, an event loop that is not a kernel's, such as one
-        Playwright runs) it runs at once.
+        In a kernel a change after a quiet spell (:attr:`settle_s` since the last sizing ended) is
+        sized at once; one that follows closer waits :attr:`settle_s` for the next on the kernel's
+        event loop, so a burst is sized twice: its first change and its last values. Elsewhere
+        (plain Python, pytest, an event loop that is not a kernel's, such as one Playwright runs)
+        every change is sized at once.
         """
         if self._holding:
             return
@@ -277,7 +282,7 @@ class SizingApp(ipywidgets.VBox):
             loop = asyncio.get_running_loop() if in_kernel() else None
         except RuntimeError:
             loop = None
-        if loop is None:
+        if loop is None or (self._pending is None and time.monotonic() - self._sized_at >= self.settle_s):
             self.refresh()
             return
         if self._pending is not None:
@@ -288,6 +293,13 @@ class SizingApp(ipywidgets.VBox):
     def refresh(self):
         """Size with the current values and replace the status, table, figure and downloads."""
         self._pending = None
+        try:
+            self._size()
+        finally:
+            self._sized_at = time.monotonic()  # a quiet spell is counted from here
+
+    def _size(self):
+        """:meth:`refresh`'s work: the table first, then the figure, then the downloads (the slowest)."""
         values = self.values()
         self.downloads.value, self.command.value = "<i>preparing the downloads…</i>", ""
         self._step(0, "sizing")
@@ -300,12 +312,12 @@ class SizingApp(ipywidgets.VBox):
         self._set_status("no feasible selection: " + "; ".join(problems) if problems else result.status,
                          warn=bool(problems))
         self.selection.value = selection_html(self.response.table)
-        self._step(1, "drawing the figures and writing the report")
-        figures = report_figures(result)
-        self._write_downloads(values, result, figures)  # first: each figure drawn once, as the command draws it
-        self._step(2, "showing the figure")
-        caption, torque_speed = figures[0]
-        self.figure.value = figure_html(torque_speed, caption)
+        self._step(1, "drawing the figure")
+        (caption, torque_speed), *rest = report_figures(result)
+        shown = figure_png(torque_speed)  # drawn once, as the command draws it: the report embeds the same PNG
+        self.figure.value = figure_html(shown, caption)
+        self._step(2, "writing the report")
+        self._write_downloads(values, result, [(caption, shown), *rest])
         self.progress.layout.visibility = "hidden"
 
     def _write_downloads(self, values, result, figures):
