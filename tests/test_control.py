@@ -164,6 +164,16 @@ def test_fast_model_and_manipulator_give_the_same_simulation(case1):
     assert np.allclose(a.q, b.q, rtol=0, atol=1e-12)
 
 
+def test_a_mismatched_model_taken_as_the_plants_terms_scaled_gives_the_runs_of_its_own_evaluation(case1):
+    # rows 0 and 2 share the -20 % model (a subset of the batch), row 1 is the plant's own model
+    ref = stack_references([case_reference(case1, 1.0, part="case", horizon_s=0.5)] * 3)
+    wrong, good = ComputedTorque(DRIVES, mismatched_model(ROBOT, -20.0)), ComputedTorque(DRIVES, ROBOT)
+    run = simulate(ROBOT, DRIVES, [wrong, good, wrong], ref)
+    slow = simulate(ROBOT, DRIVES, [wrong, good, wrong], ref, fast=False)  # every model evaluated on its own
+    assert np.allclose(run.q, slow.q, rtol=0, atol=1e-12) and np.abs(run.error_rad[:, 0]).max() > 1e-4
+    assert np.array_equal(run.q[:, 0], run.q[:, 2])
+
+
 def test_reference_is_the_case_and_its_rates_are_its_derivatives(case1):
     ref = case_reference(case1, 1.5, dt_s=0.002)
     q, qd, qdd = ref.q[:, 0], ref.qd[:, 0], ref.qdd[:, 0]

@@ -8,7 +8,8 @@ where ``sat`` clips each motor torque to its drive's limit. Rows are scenarios: 
 as one (S, n) state, each row with its own controller (and the controller's own model) and its
 own reference. Rows that share a controller object are computed together; rows whose
 controllers share a model share one evaluation of that model's D, h, C; a model equal to the
-plant reuses the plant's own evaluation (:func:`~ledlib.control.model.same_model`).
+plant reuses the plant's own evaluation (:func:`~ledlib.control.model.same_model`), and one
+that is the plant with every mass scaled (a mass mismatch) takes the plant's times the scale.
 
 :class:`ClosedLoop` is the right-hand side the integrator calls; :meth:`ClosedLoop.rates`
 linearises it (finite differences of the accelerations in q and q̇, the motor limits lifted)
@@ -93,6 +94,20 @@ class _Subset:
     C = property(lambda self: self.parent.C[self.rows])
 
 
+class _Scaled:
+    """Another model's terms, ``scale`` × these (one compiled form: D, h, C are linear in the J_i)."""
+
+    def __init__(self, terms, scale):
+        self.terms, self.scale = terms, scale
+
+    D = property(lambda self: self.scale * self.terms.D)
+    h = property(lambda self: self.scale * self.terms.h)
+    C = property(lambda self: self.scale * self.terms.C)
+
+    def subset(self, rows):
+        return _Subset(self, rows)
+
+
 class ClosedLoop:
     """The closed-loop accelerations of S scenarios, ready to integrate.
 
@@ -152,6 +167,8 @@ class ClosedLoop:
                     index = len(models) - 1
             self.model_of.append(index)
         self.models = [m for _, m in models]
+        # a model whose terms are the plant's times s (a mass mismatch of it) is not evaluated on its own
+        self.plant_scale = [getattr(m, "scale_to", lambda plant: None)(self.plant) for m in self.models]
         # feed-forward along the reference, per group: (2K + 1, scenarios of the group, n) or None
         self.position = np.zeros(self.S, dtype=int)   # a scenario's position within its group
         self.feedforward = []
@@ -235,8 +252,9 @@ class ClosedLoop:
             ref = self.reference
             reference = (ref.q[k, scen], ref.qd[k, scen], ref.qdd[k, scen])
         plant_terms = ModelTerms(self.plant, q, qd)
-        model_terms = [ModelTerms(model, q[rows], qd[rows]) if rows.size else None
-                       for model, rows in zip(self.models, layout.model_rows, strict=True)]
+        model_terms = [None if not rows.size else ModelTerms(model, q[rows], qd[rows]) if scale is None else
+                       _Scaled(plant_terms if rows.size == len(q) else plant_terms.subset(rows), scale)
+                       for model, rows, scale in zip(self.models, layout.model_rows, self.plant_scale, strict=True)]
         command = np.empty_like(q)
         for g, ctrl in enumerate(self.groups):
             rows = layout.groups[g]

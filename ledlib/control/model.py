@@ -112,6 +112,23 @@ class FastModel:
         """
         return tuple(self._scale * x for x in self._numeric.coefficients(q, qd))
 
+    def scale_to(self, other):
+        """s with this D, h, C = s × ``other``'s at every state, when both evaluate one compiled form; else None.
+
+        A mass mismatch of a cached model (:func:`fast_model`) shares its compiled form, so its
+        terms need no evaluation of their own: the other's, times s (to rounding; exactly when
+        ``other`` is the unscaled form).
+
+        >>> from ledlib import paper_arm
+        >>> from ledlib.control import mismatched_model
+        >>> plant = fast_model(paper_arm())
+        >>> fast_model(mismatched_model(paper_arm(), 20.0)).scale_to(plant), plant.scale_to(paper_arm())
+        (1.2, None)
+        """
+        if not isinstance(other, FastModel) or other._numeric is not self._numeric:
+            return None
+        return self._scale / other._scale
+
     def __repr__(self):
         return f"FastModel({self.robot!r})"
 
