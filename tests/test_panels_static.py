@@ -405,3 +405,19 @@ def test_sizing_panel_moves_its_figures_and_shows_what_new_ones_would(control, v
         assert [[t.get_text() for t in ax.get_legend().get_texts()] for ax in fig.axes] == \
                [[t.get_text() for t in ax.get_legend().get_texts()] for ax in new.axes]
         assert figure_png(fig) == figure_png(new)
+
+
+def test_sizing_panel_through_a_design_nothing_can_drive_and_back():
+    """Hostile: no pair for joint 2 (5 kg, safety 3, fast moves), then the defaults again, as a new panel shows them."""
+    from ledlib.ui import sizing_panels
+
+    panel = sizing_panels.sizing_panel()
+    defaults = [figure_png(fig) for fig in panel.figures]
+    for control, value in (("payload_kg", 5.0), ("safety", 3.0), ("move_time_factor", 0.5)):
+        panel.controls[control].value = value
+    assert "joint 2: no catalog pair can do joint 2" in panel.text
+    assert panel.figures[0].axes[1].texts[0].get_text() == "joint 2: no feasible pair"
+    assert all(figure_png(fig)[:4] == b"\x89PNG" for fig in panel.figures)
+    for control, value in (("payload_kg", 0.0), ("safety", 1.5), ("move_time_factor", 1.0)):
+        panel.controls[control].value = value
+    assert [figure_png(fig) for fig in panel.figures] == defaults

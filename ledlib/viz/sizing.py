@@ -12,6 +12,10 @@ from ..errors import LedlibError
 CYCLE_COLORS = ("C0", "C1", "C2", "C3")
 
 
+#: The extent of a joint with no feasible pair, whose axes show only that: ((0, 1), (0, 1)).
+NOTHING_DRAWN = ((0.0, 1.0), (0.0, 1.0))
+
+
 def _checks(selection):
     return {c.key: c for c in selection.checks}
 
@@ -137,6 +141,7 @@ def operating_points_extent(series, selection):
     """How far :func:`plot_operating_points` reaches: ((0, largest speed rpm), (0, largest torque N·m)).
 
     The cycles' points, the envelope drawn and the RMS line; what is not finite is left out.
+    :data:`NOTHING_DRAWN` for a joint with no feasible pair.
 
     Examples
     --------
@@ -147,11 +152,13 @@ def operating_points_extent(series, selection):
     >>> bool(speed >= max(abs(c["motor_speed_rpm"]).max() for c in r.series[1]))
     True
     """
+    if not selection.checks:
+        return NOTHING_DRAWN
     checks = _checks(selection)
-    envelope = _envelope(checks) if selection.checks else []
+    envelope = _envelope(checks)
     speeds = [np.abs(c["motor_speed_rpm"]).max() for c in series] + [checks["motor_speed"].limit] * bool(envelope)
     torques = ([np.abs(c["motor_torque_Nm"]).max() for c in series] + [limit for *_, limit in envelope]
-               + [selection.motor_rms_torque_Nm] * bool(selection.checks))
+               + [selection.motor_rms_torque_Nm])
     return (0.0, _largest(speeds)), (0.0, _largest(torques))
 
 
@@ -261,6 +268,8 @@ def update_gear_load(ax, artists, series, selection):
 def gear_load_extent(series, selection):
     """How far :func:`plot_gear_load` reaches: ((first t s, last t s), (0, largest torque N·m)).
 
+    :data:`NOTHING_DRAWN` for a joint with no feasible pair.
+
     Examples
     --------
     >>> from ledlib.sizing import case_trajectories, load_catalog, load_structure, size_arm
@@ -270,8 +279,10 @@ def gear_load_extent(series, selection):
     >>> t0, bool(torque > 0)
     (0.0, True)
     """
+    if not selection.checks:
+        return NOTHING_DRAWN
     times = np.concatenate([c["t_s"] for c in series])
-    lines = [value for value, *_ in _gear_lines(_checks(selection))] if selection.checks else []
+    lines = [value for value, *_ in _gear_lines(_checks(selection))]
     return ((float(times.min()), float(times.max())),
             (0.0, _largest([np.abs(c["gear_torque_Nm"]).max() for c in series] + lines)))
 
