@@ -149,10 +149,11 @@ def _peaks(stats):
 def response_text(response):
     """The panel's summary of a :func:`case_response`: peaks over the route and over 7 → 9.
 
-    The first line gives the duration, the peak |T| of each joint over the whole route, the
-    minimum clearance and the peak tool speed and acceleration; the second the peak |T| over
-    7 → 9 alone, where the two cases differ; then a ``WARNING:`` for every workcell tool limit
-    the move time breaks.
+    The first line gives the duration and the peak |T| of each joint over the whole route; the
+    second the peak |T| over 7 → 9 alone, where the two cases differ; the third the minimum
+    clearance and the peak tool speed and acceleration; then a ``WARNING:`` for every workcell
+    tool limit the move time breaks. Each line is short enough (about 100 characters) not to be
+    wrapped by a notebook's output area, which breaks a line anywhere, inside a word too.
 
     Parameters
     ----------
@@ -170,10 +171,10 @@ def response_text(response):
     if response.error:
         return f"{response.title}: cannot build the route: {response.error}"
     stats, where, tool = response.stats, response.clearance, response.tool
-    return (f"{response.title}: duration {stats.duration_s:.2f} s; peak |T| {_peaks(stats)}; "
-            f"minimum clearance {where.clearance_m * 1000:.0f} mm (link {where.link}); "
-            f"peak tool speed {tool.speed_m_s:.2f} m/s, acceleration {tool.acceleration_m_s2:.2f} m/s²"
+    return (f"{response.title}: duration {stats.duration_s:.2f} s; peak |T| {_peaks(stats)}"
             f"\nover 7→9 (where the cases differ): peak |T| {_peaks(response.case_stats)}"
+            f"\nminimum clearance {where.clearance_m * 1000:.0f} mm (link {where.link}); "
+            f"peak tool speed {tool.speed_m_s:.2f} m/s, acceleration {tool.acceleration_m_s2:.2f} m/s²"
             + "".join(f"\nWARNING: {warning}" for warning in tool.warnings))
 
 
