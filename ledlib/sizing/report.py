@@ -10,10 +10,12 @@ them: plotting lives in ``viz``, above this layer).
 import base64
 import html
 import io
+import re
 
 import numpy as np
 import pandas as pd
 
+from ..errors import LedlibError
 from .checks import CHECK_KEYS, CHECKS
 
 #: The CSV's columns, in order (joint-side figures are those of the arm carrying the selected drives).
@@ -173,6 +175,23 @@ def figure_png(fig, dpi=100):
     return base64.b64encode(buffer.getvalue()).decode("ascii")
 
 
+def png_text(figure):
+    """:func:`figure_png` of a Figure, or a figure's PNG already as base64 text, checked to be only that.
+
+    >>> png_text("iVBORw0KGgo=")
+    'iVBORw0KGgo='
+    >>> png_text('x" onerror="alert(1)')
+    Traceback (most recent call last):
+    ...
+    ledlib.errors.LedlibError: png_text: a PNG given as text must be base64 (A-Z a-z 0-9 + / =), got 'x" onerror="'...
+    """
+    if not isinstance(figure, str):
+        return figure_png(figure)
+    if not re.fullmatch(r"[A-Za-z0-9+/=]*", figure):
+        raise LedlibError(f"png_text: a PNG given as text must be base64 (A-Z a-z 0-9 + / =), got {figure[:12]!r}...")
+    return figure
+
+
 _STYLE = """body{font-family:sans-serif;max-width:1200px;margin:2em auto;color:#222}
 table{border-collapse:collapse;font-size:0.85em;margin:0.5em 0 1.5em}th,td{border:1px solid #bbb;padding:2px 6px}
 th{background:#eee}td.fail{background:#f8d0d0}td.unknown{background:#fff2c0}img{max-width:100%}
@@ -191,7 +210,7 @@ def report_html(result, figures=(), inputs=None, title="Actuator sizing report")
     result : SizingResult
     figures : sequence of (str, matplotlib.figure.Figure or str)
         Caption and figure, embedded as base64 PNG in this order; a figure already drawn may be
-        given as its PNG (:func:`figure_png`'s text).
+        given as its PNG (:func:`figure_png`'s text, :func:`png_text`).
     inputs : dict of str to str, optional
         What was sized (robot, workcell, trajectories, catalog...), listed first.
 
@@ -231,7 +250,7 @@ def report_html(result, figures=(), inputs=None, title="Actuator sizing report")
     if result.history:
         parts.append("<h2>The mass loop</h2>" + _table_html(history_table(result)))
     for caption, fig in figures:
-        png = fig if isinstance(fig, str) else figure_png(fig)
+        png = png_text(fig)
         parts.append(f"<figure><img alt=\"{esc(caption)}\" src=\"data:image/png;base64,{png}\">"
                      f"<figcaption>{esc(caption)}</figcaption></figure>")
     parts.append("<h2>Assumptions</h2><ul>" + "".join(f"<li>{esc(n)}</li>" for n in result.notes) + "</ul>")

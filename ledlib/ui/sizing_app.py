@@ -28,7 +28,7 @@ from ..errors import LedlibError
 from ..files import DATA_DIR, read_toml
 from ..sizing.checks import CHECKS
 from ..sizing.command import DEFAULT_CATALOG, DEFAULT_ROBOT, DEFAULT_WORKCELL, report_inputs
-from ..sizing.report import figure_png, report_html, shown_path, write_csv
+from ..sizing.report import figure_png, png_text, report_html, shown_path, write_csv
 from .panel import in_kernel
 from .sizing_panels import report_figures, sizing_controls, sizing_inputs, sizing_response
 
@@ -135,7 +135,7 @@ def figure_html(figure, caption):
     '<div class="ledlib-figure"><img alt="empty" src="data:image/png;base64,iVBO'
     """
     return (f'<div class="ledlib-figure"><img alt="{html.escape(caption)}" src="data:image/png;base64,'
-            f'{figure if isinstance(figure, str) else figure_png(figure)}"><div>{html.escape(caption)}</div></div>')
+            f'{png_text(figure)}"><div>{html.escape(caption)}</div></div>')
 
 
 def downloads_html(csv_text, report_page):
