@@ -28,16 +28,8 @@ from ..sizing.command import DEFAULT_CATALOG, DEFAULT_ROBOT
 from ..sizing.report import selection_table, shown_path
 from ..sizing.structure_file import load_structure
 from ..sizing.trajectory import trajectory_from_case
-from ..viz.sizing import (
-    gear_load_extent,
-    operating_points_extent,
-    plot_gear_load,
-    plot_margins,
-    plot_mass_history,
-    plot_operating_points,
-    update_gear_load,
-    update_operating_points,
-)
+from ..viz.sizing import plot_gear_load, plot_margins, plot_mass_history, plot_operating_points
+from ..viz.sizing_in_place import gear_load_extent, operating_points_extent, update_gear_load, update_operating_points
 from .canvas import kept_limits, set_moving
 from .panel import Panel, slider
 

@@ -12,10 +12,6 @@ from ..errors import LedlibError
 CYCLE_COLORS = ("C0", "C1", "C2", "C3")
 
 
-#: The extent of a joint with no feasible pair, whose axes show only that: ((0, 1), (0, 1)).
-NOTHING_DRAWN = ((0.0, 1.0), (0.0, 1.0))
-
-
 def _checks(selection):
     return {c.key: c for c in selection.checks}
 
@@ -92,88 +88,6 @@ def _envelope(checks):
             if np.isfinite(checks[key].limit) and np.isfinite(speed)]
 
 
-def update_operating_points(ax, artists, series, selection):
-    """Move what :func:`plot_operating_points` drew to another sizing of the same joint, in place.
-
-    The cycles' points, the envelope, the RMS line, their labels in the legend and the title
-    follow; the axes' limits are left to the caller. Only possible when the drawing has the
-    same parts (as many cycles, the same envelope lines, a feasible pair).
-
-    Returns
-    -------
-    bool
-        False (nothing changed) when the drawing would have other parts.
-
-    Examples
-    --------
-    >>> from matplotlib.figure import Figure
-    >>> from ledlib.sizing import case_trajectories, load_catalog, load_structure, size_arm
-    >>> s, heavy = load_structure(), load_structure().with_payload(3.0)
-    >>> light, loaded = (size_arm(a, case_trajectories(a.robot), load_catalog()) for a in (s, heavy))
-    >>> ax = Figure().subplots()
-    >>> drawn = plot_operating_points(ax, light.series[1], light.selections[1])
-    >>> update_operating_points(ax, drawn, loaded.series[1], loaded.selections[1])
-    True
-    >>> ax.get_title() == f"joint 2: {loaded.selections[1].motor}\\nvia {loaded.selections[1].gear}"
-    True
-    """
-    if not selection.checks:
-        return False
-    checks = _checks(selection)
-    envelope = _envelope(checks)
-    if len(artists) != len(series) + len(envelope) + 1 or not all(
-            _styled(line, style) for line, (_, style, _, _) in zip(artists[len(series):-1], envelope, strict=True)):
-        return False
-    speed = checks["motor_speed"].limit
-    for scatter, cycle in zip(artists, series, strict=False):  # the cycles come first
-        scatter.set_offsets(np.column_stack([np.abs(cycle["motor_speed_rpm"]), np.abs(cycle["motor_torque_Nm"])]))
-    for line, (_, _, label, limit) in zip(artists[len(series):-1], envelope, strict=True):
-        line.set_data([0, speed, speed], [limit, limit, 0])
-        line.set_label(f"{label} {limit:.3g} N·m")
-    artists[-1].set_ydata([selection.motor_rms_torque_Nm] * 2)
-    artists[-1].set_label(f"RMS {selection.motor_rms_torque_Nm:.3g} N·m")
-    ax.title.set_text(_motor_title(selection))
-    _relabel(ax)
-    return True
-
-
-def operating_points_extent(series, selection):
-    """How far :func:`plot_operating_points` reaches: ((0, largest speed rpm), (0, largest torque N·m)).
-
-    The cycles' points, the envelope drawn and the RMS line; what is not finite is left out.
-    :data:`NOTHING_DRAWN` for a joint with no feasible pair.
-
-    Examples
-    --------
-    >>> from ledlib.sizing import case_trajectories, load_catalog, load_structure, size_arm
-    >>> s = load_structure()
-    >>> r = size_arm(s, case_trajectories(s.robot), load_catalog())
-    >>> (_, speed), (_, torque) = operating_points_extent(r.series[1], r.selections[1])
-    >>> bool(speed >= max(abs(c["motor_speed_rpm"]).max() for c in r.series[1]))
-    True
-    """
-    if not selection.checks:
-        return NOTHING_DRAWN
-    checks = _checks(selection)
-    envelope = _envelope(checks)
-    speeds = [np.abs(c["motor_speed_rpm"]).max() for c in series] + [checks["motor_speed"].limit] * bool(envelope)
-    torques = ([np.abs(c["motor_torque_Nm"]).max() for c in series] + [limit for *_, limit in envelope]
-               + [selection.motor_rms_torque_Nm])
-    return (0.0, _largest(speeds)), (0.0, _largest(torques))
-
-
-def _largest(values):
-    """The largest finite value, 0.0 when there is none."""
-    finite = [float(v) for v in values if np.isfinite(v)]
-    return max(finite, default=0.0)
-
-
-def _relabel(ax):
-    """The legend's texts to its handles' labels (the legend lists them in the order it was made with)."""
-    for text, label in zip(ax.get_legend().get_texts(), ax.get_legend_handles_labels()[1], strict=True):
-        text.set_text(label)
-
-
 def plot_gear_load(ax, series, selection):
     """|T| at the gear's output over time for each cycle, against the gear's torque limits.
 
@@ -209,11 +123,6 @@ def plot_gear_load(ax, series, selection):
     return artists
 
 
-def _styled(line, style):
-    """Whether a line was drawn with this style (its colour and line style): the same part of a drawing."""
-    return line.get_color() == style["color"] and line.get_linestyle() == {":": ":", None: "-"}[style.get("ls")]
-
-
 def _gear_lines(checks):
     """The gear's lines, (value N·m, label, style): each finite limit (solid), then what is needed of it (dotted)."""
     lines = []
@@ -224,67 +133,6 @@ def _gear_lines(checks):
             lines.append((check.limit, f"{name} {check.limit:.3g} N·m", dict(color=color, lw=1.2)))
         lines.append((check.required, f"needed {check.required:.3g} N·m", dict(color=color, lw=1, ls=":")))
     return lines
-
-
-def update_gear_load(ax, artists, series, selection):
-    """Move what :func:`plot_gear_load` drew to another sizing of the same joint, in place.
-
-    The cycles' curves, the limits and what the cycles need of them, their labels in the
-    legend and the title follow; the axes' limits are left to the caller.
-
-    Returns
-    -------
-    bool
-        False (nothing changed) when the drawing would have other parts.
-
-    Examples
-    --------
-    >>> from matplotlib.figure import Figure
-    >>> from ledlib.sizing import case_trajectories, load_catalog, load_structure, size_arm
-    >>> s = load_structure()
-    >>> r = size_arm(s, case_trajectories(s.robot), load_catalog())
-    >>> ax = Figure().subplots()
-    >>> drawn = plot_gear_load(ax, r.series[2], r.selections[2])
-    >>> update_gear_load(ax, drawn, r.series[2], r.selections[2]), update_gear_load(ax, drawn[1:], r.series[2],
-    ...                                                                              r.selections[2])
-    (True, False)
-    """
-    if not selection.checks:
-        return False
-    lines = _gear_lines(_checks(selection))
-    if len(artists) != len(series) + len(lines) or not all(
-            _styled(line, style) for line, (_, _, style) in zip(artists[len(series):], lines, strict=True)):
-        return False
-    for line, cycle in zip(artists, series, strict=False):  # the cycles come first
-        line.set_data(cycle["t_s"], np.abs(cycle["gear_torque_Nm"]))
-    for line, (value, label, _) in zip(artists[len(series):], lines, strict=True):
-        line.set_ydata([value, value])
-        line.set_label(label)
-    ax.title.set_text(f"joint {selection.joint}: {selection.gear}")
-    _relabel(ax)
-    return True
-
-
-def gear_load_extent(series, selection):
-    """How far :func:`plot_gear_load` reaches: ((first t s, last t s), (0, largest torque N·m)).
-
-    :data:`NOTHING_DRAWN` for a joint with no feasible pair.
-
-    Examples
-    --------
-    >>> from ledlib.sizing import case_trajectories, load_catalog, load_structure, size_arm
-    >>> s = load_structure()
-    >>> r = size_arm(s, case_trajectories(s.robot), load_catalog())
-    >>> (t0, t1), (_, torque) = gear_load_extent(r.series[2], r.selections[2])
-    >>> t0, bool(torque > 0)
-    (0.0, True)
-    """
-    if not selection.checks:
-        return NOTHING_DRAWN
-    times = np.concatenate([c["t_s"] for c in series])
-    lines = [value for value, *_ in _gear_lines(_checks(selection))]
-    return ((float(times.min()), float(times.max())),
-            (0.0, _largest([np.abs(c["gear_torque_Nm"]).max() for c in series] + lines)))
 
 
 def plot_margins(ax, selections, clip=3.0):
