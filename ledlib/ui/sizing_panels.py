@@ -210,6 +210,13 @@ def _update(drawn, result):
                for ax, artists, series, sel in zip(fig.axes, parts, result.series, result.selections, strict=True))
 
 
+#: The selection table's columns in the panel's text, and their short headings there (the text
+#: stays under 100 characters a line: a notebook's output area breaks longer lines anywhere).
+_TEXT_COLUMNS = {"joint": "joint", "peak_torque_Nm": "peak_Nm", "rms_torque_Nm": "rms_Nm", "gear": "gear",
+                 "motor": "motor", "drive_mass_kg": "mass_kg", "tightest_margin": "margin",
+                 "tightest_check": "tightest_check"}
+
+
 def sizing_text(response):
     """The panel's text of a :func:`sizing_response`: the loop's status and the selection table.
 
@@ -219,8 +226,7 @@ def sizing_text(response):
     if response.error:
         return f"cannot size: {response.error}"
     result = response.result
-    table = response.table[["joint", "peak_torque_Nm", "rms_torque_Nm", "gear", "motor", "drive_mass_kg",
-                               "tightest_margin", "tightest_check"]]
+    table = response.table[list(_TEXT_COLUMNS)].rename(columns=_TEXT_COLUMNS)
     text = result.status + "\n" + table.to_string(index=False, float_format=lambda x: f"{x:.3g}")
     return text + "".join(f"\njoint {s.joint}: {s.reason}" for s in result.selections if not s.feasible)
 
