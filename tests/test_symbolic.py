@@ -451,3 +451,27 @@ def test_code_calling_what_math_lacks_has_no_one_sample_twin():
     function, source, one = _compile("f", [sp.sign(x) + sp.cos(x)], [(x,)], [])
     assert one is None and "numpy.sign" in source  # math has no sign: numpy's code evaluates one sample too
     assert function(np.array([[-2.0]]), [])[0].tolist() == [-1.0 + np.cos(-2.0)]
+
+
+def test_coefficients_of_one_sample_are_the_single_methods_numbers_and_refuse_the_same_inputs():
+    from ledlib import paper_arm
+
+    f = closed_form(paper_arm()).numeric()
+    rng = np.random.default_rng(11)
+    for q, qd in rng.uniform(-3, 3, (10, 2, 4)):
+        for shape in ((4,), (1, 4)):
+            D, h, C = f.coefficients(q.reshape(shape), qd.reshape(shape))   # the one-sample path
+            # each method alone takes the general path (checks, then the same twins): bit for bit the same
+            np.testing.assert_array_equal(D, f.inertia_matrix(q.reshape(shape)))
+            np.testing.assert_array_equal(h, f.velocity_terms(q.reshape(shape), qd.reshape(shape)))
+            np.testing.assert_array_equal(C, f.gravity_terms(q.reshape(shape)))
+            assert D.shape == (*shape[:-1], 4, 4) and h.shape == C.shape == shape
+            np.testing.assert_array_equal(D, np.swapaxes(D, -1, -2))
+    with pytest.raises(LedlibError, match="qd contains NaN or infinite values: sample 0, joint 3 is nan"):
+        f.coefficients(np.zeros(4), np.array([0.0, 0.0, np.nan, 0.0]))
+    with pytest.raises(LedlibError, match=r"mismatched shapes: q \(4,\), qd \(1, 4\)"):
+        f.coefficients(np.zeros(4), np.zeros((1, 4)))
+    with np.errstate(all="ignore"):   # a float overflow: numpy's inf, as the single methods give
+        huge = np.full(4, 1e200)
+        np.testing.assert_array_equal(f.coefficients(np.zeros(4), huge)[1], f.velocity_terms(np.zeros(4), huge))
+    assert [x.shape for x in f.coefficients([0, 0, 0, 0], [0, 0, 0, 0])] == [(4, 4), (4,), (4,)]   # lists too

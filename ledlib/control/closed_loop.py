@@ -147,7 +147,7 @@ class ClosedLoop:
         self.drives, self.reference = drives, reference
         self.plant_robot = plant
         self.plant = fast_model(plant) if fast else plant
-        self.reflected = drives.reflected_inertia_kg_m2
+        self.reflected = np.diag(drives.reflected_inertia_kg_m2)   # N² J_m on the diagonal, (n, n)
         self.gain, self.limit = drives.torque_gain, drives.torque_limit_Nm
         unique = list({id(c): c for c in controllers}.values())
         self.controllers = controllers
@@ -275,7 +275,7 @@ class ClosedLoop:
             saturated = np.abs(command) > self.limit
         else:
             tau, saturated = command, np.zeros(q.shape, dtype=bool)
-        M = plant_terms.D + self.reflected[:, None] * np.eye(self.n)
+        M = plant_terms.D + self.reflected
         force = self.gain * tau - plant_terms.h - plant_terms.C - self.drives.friction(qd)
         qdd = np.linalg.solve(M, force[..., None])[..., 0]
         return qdd, tau, saturated

@@ -29,6 +29,7 @@ the drives' friction, fed forward on the measured rate. PD gains are joint-side,
 equal bandwidth.
 """
 
+import functools
 from dataclasses import dataclass, field
 from typing import Protocol
 
@@ -256,12 +257,12 @@ class ComputedTorque(_Base):
                                                               "drives": "-drives-only"}[self.inertia])
         self._check(where)
 
-    @property
+    @functools.cached_property   # frozen: computed once, read at every step of a simulation
     def kp_per_s2(self):
         """ω², (n,), 1/s²."""
         return self.omega_rad_s**2
 
-    @property
+    @functools.cached_property
     def kd_per_s(self):
         """2ζω, (n,), 1/s."""
         return 2 * self.zeta * self.omega_rad_s

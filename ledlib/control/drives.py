@@ -134,6 +134,9 @@ class Drives:
         object.__setattr__(self, "coulomb_velocity_rad_s", v_s)
         arrays = {key: np.array([getattr(d, key) for d in drives]) for key in (
             "gear_ratio", "inertia_kg_m2", "efficiency", "viscous_Nms_per_rad", "coulomb_Nm", "torque_limit_Nm")}
+        # derived once: a simulation reads them at every one of its thousands of steps
+        arrays["reflected_inertia_kg_m2"] = arrays["gear_ratio"] ** 2 * arrays["inertia_kg_m2"]
+        arrays["torque_gain"] = arrays["gear_ratio"] * arrays["efficiency"]
         for array in arrays.values():
             array.flags.writeable = False
         object.__setattr__(self, "_arrays", arrays)
@@ -150,15 +153,8 @@ class Drives:
         """Number of joints."""
         return len(self.drives)
 
-    @property
-    def reflected_inertia_kg_m2(self):
-        """N² J_m per joint, (n,), kg·m²."""
-        return self.gear_ratio**2 * self.inertia_kg_m2
-
-    @property
-    def torque_gain(self):
-        """N η per joint, (n,): joint torque per motor torque."""
-        return self.gear_ratio * self.efficiency
+    reflected_inertia_kg_m2 = _column("reflected_inertia_kg_m2", "N² J_m per joint, (n,), kg·m².")
+    torque_gain = _column("torque_gain", "N η per joint, (n,): joint torque per motor torque.")
 
     @property
     def joint_torque_limit_Nm(self):

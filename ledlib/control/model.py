@@ -110,7 +110,8 @@ class FastModel:
         >>> [x.shape for x in fast_model(paper_arm()).coefficients(np.zeros((2, 4)), np.zeros((2, 4)))]
         [(2, 4, 4), (2, 4), (2, 4)]
         """
-        return tuple(self._scale * x for x in self._numeric.coefficients(q, qd))
+        terms = self._numeric.coefficients(q, qd)
+        return terms if self._scale == 1.0 else tuple(self._scale * x for x in terms)   # × 1.0 changes nothing
 
     def scale_to(self, other):
         """s with this D, h, C = s × ``other``'s at every state, when both evaluate one compiled form; else None.

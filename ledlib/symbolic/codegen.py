@@ -28,6 +28,16 @@ def _upper_indices(n):
     return np.triu_indices(n)
 
 
+@functools.cache
+def _square_order(n):
+    """For each entry of an n × n symmetric matrix, row by row, its index in the upper triangle's list."""
+    i, k = _upper_indices(n)
+    index = {}
+    for position, (row, column) in enumerate(zip(i.tolist(), k.tolist(), strict=True)):
+        index[row, column] = index[column, row] = position
+    return tuple(index[row, column] for row in range(n) for column in range(n))
+
+
 class _Printer(NumPyPrinter):
     """numpy code with the symbols printed by the given names (no substitution needed).
 
@@ -312,10 +322,38 @@ class NumericClosedForm:
         >>> bool(np.array_equal(D, f.inertia_matrix(q)) and np.array_equal(h, f.velocity_terms(q, qd)))
         True
         """
+        one = None if parameters else self._one_sample(q, qd)
+        if one is not None:
+            return one
         q, qd = self._arrays((q, qd), ("q", "qd"))
         n = self.n
         return (self._square(self._run("inertia_matrix", [q], parameters, n * (n + 1) // 2)),
                 self._run("velocity_terms", [q, qd], parameters, n), self._run("gravity_terms", [q], parameters, n))
+
+    def _one_sample(self, q, qd):
+        """:meth:`coefficients` of one finite float sample (n,) or (1, n) by the one-sample twins, else None.
+
+        A simulation step of one scenario asks for exactly this, thousands of times: here the
+        joint arrays are read once as Python floats, and the checks and the numpy bookkeeping
+        of the general path (most of its time for one sample) are skipped. The numbers are the
+        general path's: it runs the same twins on the same floats. Anything else (other shapes,
+        types, a value not finite, a float overflow) is left to the general path and its messages.
+        """
+        n = self.n
+        if not (type(q) is np.ndarray and type(qd) is np.ndarray and q.dtype == qd.dtype == np.float64
+                and q.shape == qd.shape and q.shape in ((n,), (1, n))):
+            return None
+        values = q.ravel().tolist(), qd.ravel().tolist()
+        twins = [self._function(kind) for kind in ("inertia_matrix", "velocity_terms", "gravity_terms")]
+        if any(needed or one is None for _, needed, one in twins) or not all(map(math.isfinite, values[0] + values[1])):
+            return None
+        (_, _, inertia), (_, _, velocity), (_, _, gravity) = twins
+        try:
+            upper, h, C = inertia(values[0], ()), velocity(*values, ()), gravity(values[0], ())
+        except (OverflowError, ValueError):
+            return None
+        D = np.array([upper[k] for k in _square_order(n)], dtype=float).reshape(*q.shape[:-1], n, n)
+        return D, np.array(h, dtype=float).reshape(q.shape), np.array(C, dtype=float).reshape(q.shape)
 
     def velocity_terms(self, q, qd, **parameters):
         """h(q, q̇), paper eq 3 (Coriolis and centrifugal): (n,) or (N, n), N·m.
