@@ -147,3 +147,31 @@ def test_the_bench_rows():
     table = sizing_benchmark(variants=6)
     assert table["variants"].tolist() == [1, 6] and (table["seconds"] > 0).all()
     assert table["note"].iloc[0] == "converged in 3 rounds"
+
+
+def test_sizing_responses_reusing_cycles_are_what_a_fresh_sizing_gives():
+    from ledlib.sizing.arm import size_arm
+    from ledlib.sizing.checks import Rules
+    from ledlib.sizing.report import selection_table
+    from ledlib.sizing.trajectory import trajectory_from_case
+    from ledlib.ui.sizing_panels import sizing_inputs
+
+    structure, catalog, spans = sizing_inputs()
+    # geometry first, then material, payload and safety on the same geometry (the kept cycles), then back
+    for material, l2, l3, payload, factor, safety in [("aluminium_6061", 0.42, 0.33, 0.0, 0.9, 1.5),
+                                                      ("steel", 0.42, 0.33, 2.5, 0.9, 1.5),
+                                                      ("aluminium_6061", 0.42, 0.33, 1.0, 0.9, 2.0),
+                                                      ("aluminium_6061", 0.40, 0.35, 1.0, 1.0, 2.0)]:
+        lengths = list(structure.lengths_m)
+        lengths[1:3] = [l2, l3]
+        arm = structure.with_material(material).with_payload(payload).with_lengths(lengths)
+        cycles = [trajectory_from_case(build_case(case, arm.robot, move_time_s=None if factor == 1 else factor * span))
+                  for case, span in spans.items()]
+        fresh = size_arm(arm, cycles, catalog, Rules(torque_safety=safety))   # every column from this arm
+        response = sizing_response(material, l2, l3, payload, factor, safety)
+        assert response.error is None
+        assert [(s.gear, s.motor) for s in response.result.selections] == [(s.gear, s.motor) for s in fresh.selections]
+        assert response.result.status == fresh.status
+        expected = selection_table(fresh)
+        for column in ("peak_torque_Nm", "rms_torque_Nm", "drive_mass_kg", "tightest_margin"):
+            np.testing.assert_allclose(response.table[column], expected[column], rtol=1e-12, err_msg=column)

@@ -221,7 +221,7 @@ def _series(load, pairs, p, rules, trajectories):
     return tuple(out)
 
 
-def size_arm(structure, trajectories, catalog, rules=None, robot=None, max_rounds=MAX_ROUNDS):
+def size_arm(structure, trajectories, catalog, rules=None, robot=None, max_rounds=MAX_ROUNDS, columns=None):
     """Size one design: the lightest feasible drive per joint, iterated with the drives' masses.
 
     Parameters
@@ -235,6 +235,9 @@ def size_arm(structure, trajectories, catalog, rules=None, robot=None, max_round
     robot : Manipulator, optional
         Only with ``structure=None``.
     max_rounds : int
+    columns : list of LoadColumns, optional
+        Precomputed :func:`~ledlib.sizing.model.load_columns` per trajectory (they depend on the
+        geometry and the trajectories only: another material or payload reuses them).
 
     Returns
     -------
@@ -253,7 +256,7 @@ def size_arm(structure, trajectories, catalog, rules=None, robot=None, max_round
         raise LedlibError("size_arm: no trajectories to size against")
     rules = rules or Rules()
     pairs = pair_table(catalog, rules)
-    found = size_variants(structure, trajectories, pairs, rules, robot=robot, max_rounds=max_rounds)
+    found = size_variants(structure, trajectories, pairs, rules, columns=columns, robot=robot, max_rounds=max_rounds)
     housing = [0.0] * trajectories[0].n if structure is None else [d.housing_kg for d in structure.drives]
     selections, series = [], []
     for j, load in enumerate(found.last["loads"]):

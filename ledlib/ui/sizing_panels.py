@@ -25,6 +25,7 @@ from ..sizing.arm import size_arm
 from ..sizing.catalog import load_catalog, load_materials
 from ..sizing.checks import Rules
 from ..sizing.command import DEFAULT_CATALOG, DEFAULT_ROBOT
+from ..sizing.model import load_columns
 from ..sizing.report import selection_table, shown_path
 from ..sizing.structure_file import load_structure
 from ..sizing.trajectory import trajectory_from_case
@@ -130,16 +131,30 @@ def sizing_response(material, l2, l3, payload_kg=0.0, move_time_factor=1.0, safe
     'data/robots/puma560.toml has no [sizing] table (link sections, material and drive seats), which ...'
     """
     try:
-        structure, catalog, spans = sizing_inputs(robot_file, catalog)
+        structure, catalog_read, _ = sizing_inputs(robot_file, catalog)
         lengths = list(structure.lengths_m)
         lengths[1:3] = [l2, l3]
         arm = structure.with_material(material).with_payload(payload_kg).with_lengths(lengths)
-        cycles = [trajectory_from_case(build_case(case, arm.robot, move_time_s=None if move_time_factor == 1 else
-                                                  move_time_factor * span)) for case, span in spans.items()]
-        result = size_arm(arm, cycles, catalog, Rules(torque_safety=safety))
+        cycles, columns = _cycles(robot_file, catalog, tuple(lengths), move_time_factor)
+        result = size_arm(arm, cycles, catalog_read, Rules(torque_safety=safety), columns=columns)
     except LedlibError as err:
         return SizingResponse(error=str(err))
     return SizingResponse(error=None, result=result, table=selection_table(result))
+
+
+@functools.lru_cache(maxsize=16)
+def _cycles(robot_file, catalog, lengths_m, move_time_factor):
+    """The two cases' duty cycles and their load columns for one set of link lengths (m) and move time.
+
+    Both follow from the geometry and the time law alone (the route's IK and timing do not read
+    a mass; the columns are per unit mass, :mod:`ledlib.sizing.model`), so a change of material,
+    payload or safety factor reuses them: of a sizing they were three quarters of the time.
+    """
+    structure, _, spans = sizing_inputs(robot_file, catalog)
+    geometry = structure.with_lengths(list(lengths_m))
+    cycles = [trajectory_from_case(build_case(case, geometry.robot, move_time_s=None if move_time_factor == 1 else
+                                              move_time_factor * span)) for case, span in spans.items()]
+    return cycles, [load_columns(geometry, cycle) for cycle in cycles]
 
 
 def report_figures(result):
