@@ -156,3 +156,20 @@ def test_payload_raises_every_torque_it_loads(inputs):
     table = payload_study(*inputs, [0.0, 1.0, 2.0, 4.0]).table
     peaks = table.pivot(index="payload_kg", columns="joint", values="peak_torque_Nm")
     assert (np.diff(peaks[[1, 2, 3, 4]].to_numpy(), axis=0) > 0).all()
+
+
+def test_an_impossible_need_names_the_strongest_gear_and_a_short_number():
+    from ledlib.sizing.selection import why_infeasible
+    from ledlib.sizing.trajectory import Trajectory
+
+    t = np.linspace(0.0, 1.0, 11)[:, None]
+    cycle = Trajectory("hold", t[:, 0], 0 * t, 0 * t, 0 * t, np.zeros(t.shape, bool))
+    pairs = pair_table(load_catalog())
+    gears = load_catalog().gears
+    peak = gears["repeated_peak_torque_Nm"].max()
+    strongest_ids = set(gears["id"][gears["repeated_peak_torque_Nm"] == peak])
+    strongest = next(name for name in dict.fromkeys(pairs.gear) if name in strongest_ids)   # the first in the pairs
+    for torque in (1e6, 1e100):   # at 1e100 every margin is -1 to the last bit: the limit decides
+        reason = why_infeasible(joint_load(0, [cycle], [torque + 0 * t[None]], [0 * t[None]]), pairs, Rules(), joint=2)
+        assert reason.endswith(f"the best has {peak:.1f} N·m ({strongest})"), reason
+        assert f"needs {1.5 * torque:.3g} N·m" in reason and len(reason) < 160

@@ -134,3 +134,12 @@ def test_a_robot_file_without_a_sizing_table_has_no_structure():
     doc = _doc()
     del doc["sizing"]
     assert structure_from_dict(doc, "arm.toml") is None
+
+
+def test_a_payload_past_the_sizings_bound_is_refused_in_one_line():
+    from ledlib.sizing.structure import MAX_PAYLOAD_KG
+
+    assert load_structure().with_payload(MAX_PAYLOAD_KG).payload_kg == MAX_PAYLOAD_KG
+    for absurd in (1e300, MAX_PAYLOAD_KG * (1 + 1e-12)):
+        with pytest.raises(LedlibError, match=r"^with_payload: field 'payload_kg': .* must be <= 1000$"):
+            load_structure().with_payload(absurd)

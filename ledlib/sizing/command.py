@@ -120,8 +120,9 @@ def run(args, figures=None):
     """
     from ..files import check_input_file
     from ..outputs import check_output_target, write_output
+    from .structure import MAX_PAYLOAD_KG
 
-    payload = _number("--payload", args.payload, 0.0, 1000.0)
+    payload = _number("--payload", args.payload, 0.0, MAX_PAYLOAD_KG)
     safety = _number("--safety", args.safety, 1.0, 100.0)
     move_time = args.move_time  # the cases check it and name the real limit (too fast to sample, memory)
     check_input_file("--robot", args.robot, "TOML")

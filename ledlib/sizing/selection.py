@@ -259,6 +259,11 @@ def describe(load, pairs, p, rules, joint, housing_kg):
                           tightest_check=tight.key, checks=tuple(checks))
 
 
+def _amount(value):
+    """A figure of a message: one decimal, or three significant digits from a million up (not 300 digits)."""
+    return f"{value:.1f}" if abs(value) < 1e6 else f"{value:.3g}"
+
+
 def why_infeasible(load, pairs, rules, joint):
     """One line: the check no pair passes and what the best pair offers, or the closest pair.
 
@@ -285,11 +290,14 @@ def why_infeasible(load, pairs, rules, joint):
             candidates = np.flatnonzero(usable & ~np.isnan(margin))
             if not len(candidates):
                 return f"no catalog pair can do joint {joint}: none has the figure for the {what} check"
-            best = candidates[np.argmax(margin[candidates])]
-            need, have = result[key]["required"][0, best], result[key]["limit"][0, best]
+            # the largest margin; among equal margins (a need so large that every margin rounds to -1) the largest
+            # limit, then the first in the catalog
+            limit = result[key]["limit"][0]
+            best = candidates[np.lexsort((-candidates, limit[candidates], margin[candidates]))[-1]]
+            need, have = result[key]["required"][0, best], limit[best]
             part = pairs.gear[best] if key.startswith("gear_") else f"{pairs.motor[best]} with {pairs.gear[best]}"
-            return (f"no catalog pair can do joint {joint}: needs {need:.1f} {unit} {what}"
-                    f"{' (safety factor included)' if key != 'gear_life' else ''}, the best has {have:.1f} {unit} "
+            return (f"no catalog pair can do joint {joint}: needs {_amount(need)} {unit} {what}"
+                    f"{' (safety factor included)' if key != 'gear_life' else ''}, the best has {_amount(have)} {unit} "
                     f"({part})")
     _, tightest, which = feasible(result, rules)
     best = int(np.argmax(np.where(usable, tightest, -np.inf)[0]))

@@ -43,6 +43,10 @@ from ..model.inertia import mass_properties, pseudo_inertia, rod
 from ..validate import file_number
 from .catalog import DEFAULT_MATERIALS, Material, material
 
+#: The largest payload a sizing takes, kg (``python -m ledlib size --payload`` too): far past any drive in a
+#: catalog, and far from where the torques' squares and cubes leave the floats.
+MAX_PAYLOAD_KG = 1000.0
+
 SECTIONS = {
     "box_tube": ("width_m", "height_m", "wall_m"),
     "round_tube": ("outer_diameter_m", "wall_m"),
@@ -297,6 +301,8 @@ class Structure:
         2.9629
         """
         payload_kg = file_number({"payload_kg": payload_kg}, "payload_kg", "with_payload", minimum=0.0)
+        if payload_kg > MAX_PAYLOAD_KG:
+            raise LedlibError(f"with_payload: field 'payload_kg': {payload_kg:g} must be <= {MAX_PAYLOAD_KG:g}")
         return replace(self, payload_kg=payload_kg)
 
     def relocated(self, joints, onto_link=1, transmission_efficiency=0.9):
