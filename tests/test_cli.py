@@ -151,9 +151,7 @@ def unwritable_folder(tmp_path):
 def test_bad_csv_paths_are_refused_before_the_computation(tmp_path, capsys, no_build, make, needle):
     target = make(tmp_path)
     before = sorted(p.name for p in tmp_path.iterdir())
-    start = time.perf_counter()
-    assert cli.main(["case", "1", "--csv", str(target)]) == 2
-    assert time.perf_counter() - start < 5
+    assert cli.main(["case", "1", "--csv", str(target)]) == 2   # no_build: refused before the case is built
     err = one_line_error(capsys)
     assert err.startswith("error: --csv") and needle in err
     assert sorted(p.name for p in tmp_path.iterdir()) == before
@@ -252,9 +250,7 @@ def test_main_turns_a_signal_into_one_line_and_128_plus_its_number(monkeypatch, 
 
     monkeypatch.setattr(ledlib.cases, "build_case", build_case)
     before = signal.getsignal(signum)
-    start = time.perf_counter()
-    assert cli.main(["case", "1"]) == 128 + signum
-    assert time.perf_counter() - start < 4
+    assert cli.main(["case", "1"]) == 128 + signum   # had the signal not stopped the sleep, build_case would raise
     assert capsys.readouterr().err == f"error: interrupted by {signal.Signals(signum).name}\n"
     assert signal.getsignal(signum) is before  # main put the old handler back
 
@@ -283,10 +279,11 @@ def test_closed_standard_output_ends_quietly_with_sigpipe_status():
 
 # 3. Memory of the benchmark --------------------------------------------------------------------
 
-def test_bench_refuses_samples_that_do_not_fit_in_memory(capsys):
-    start = time.perf_counter()
+def test_bench_refuses_samples_that_do_not_fit_in_memory(monkeypatch, capsys):
+    def benchmark(*args, **kwargs):
+        raise AssertionError("the benchmark ran before its memory was checked")
+    monkeypatch.setattr(bench, "benchmark", benchmark)
     assert cli.main(["bench", "--samples", "100000000000"]) == 2
-    assert time.perf_counter() - start < 2
     err = one_line_error(capsys)
     assert "40000.1 GB" in err and "available" in err and "--samples" in err
 
@@ -400,9 +397,7 @@ def _file(name, content):
         "robot-not-utf8", "robot-device", "robot-huge", "workcell-missing", "workcell-dir", "workcell-bad"])
 def test_bad_arguments_and_files_give_one_line_and_status_2(tmp_path, capsys, option, make, needle):
     value = str(make(tmp_path))
-    start = time.perf_counter()
     assert cli.main(["case", "1", option, value]) == 2
-    assert time.perf_counter() - start < 10
     err = one_line_error(capsys)
     assert needle in err and (value in err or option == "--move-time"), err
 
