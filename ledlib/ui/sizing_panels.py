@@ -131,12 +131,12 @@ def sizing_response(material, l2, l3, payload_kg=0.0, move_time_factor=1.0, safe
     'data/robots/puma560.toml has no [sizing] table (link sections, material and drive seats), which ...'
     """
     try:
-        structure, catalog_read, _ = sizing_inputs(robot_file, catalog)
+        structure, loaded_catalog, _ = sizing_inputs(robot_file, catalog)
         lengths = list(structure.lengths_m)
         lengths[1:3] = [l2, l3]
         arm = structure.with_material(material).with_payload(payload_kg).with_lengths(lengths)
         cycles, columns = _cycles(robot_file, catalog, tuple(lengths), move_time_factor)
-        result = size_arm(arm, cycles, catalog_read, Rules(torque_safety=safety), columns=columns)
+        result = size_arm(arm, cycles, loaded_catalog, Rules(torque_safety=safety), columns=columns)
     except LedlibError as err:
         return SizingResponse(error=str(err))
     return SizingResponse(error=None, result=result, table=selection_table(result))
@@ -154,7 +154,11 @@ def _cycles(robot_file, catalog, lengths_m, move_time_factor):
     geometry = structure.with_lengths(list(lengths_m))
     cycles = [trajectory_from_case(build_case(case, geometry.robot, move_time_s=None if move_time_factor == 1 else
                                               move_time_factor * span)) for case, span in spans.items()]
-    return cycles, [load_columns(geometry, cycle) for cycle in cycles]
+    columns = [load_columns(geometry, cycle) for cycle in cycles]
+    for array in [*(getattr(c, key) for c in cycles for key in ("t_s", "q", "qd", "qdd", "holding")),
+                  *(getattr(c, key) for c in columns for key in ("torque_Nm", "inertia_kgm2"))]:
+        array.flags.writeable = False   # shared by every response of this geometry: kept as computed
+    return cycles, columns
 
 
 def report_figures(result):
