@@ -204,7 +204,7 @@ def joint_arrays(values, names, n, columns=None, where=None):
     return [a for a, _ in checked], checked[0][1]
 
 
-def file_number(table, key, where, positive=False, minimum=None):
+def file_number(table, key, where, positive=False, minimum=None, maximum=None):
     """A numeric field of a parsed TOML table as a float, or an error naming the file, entry and key.
 
     Parameters
@@ -217,8 +217,8 @@ def file_number(table, key, where, positive=False, minimum=None):
         File and entry (``"robot.toml: link 2"``).
     positive : bool
         Require > 0.
-    minimum : float, optional
-        Require >= minimum.
+    minimum, maximum : float, optional
+        Require >= minimum, <= maximum.
 
     Returns
     -------
@@ -236,6 +236,10 @@ def file_number(table, key, where, positive=False, minimum=None):
     Traceback (most recent call last):
     ...
     ledlib.errors.LedlibError: cell.toml: [time_law]: missing field 'rate_hz'
+    >>> file_number({"payload_kg": 1e300}, "payload_kg", "with_payload", maximum=1000.0)
+    Traceback (most recent call last):
+    ...
+    ledlib.errors.LedlibError: with_payload: field 'payload_kg': 1e+300 must be <= 1000
     """
     if key not in table:
         raise LedlibError(f"{where}: missing field '{key}'")
@@ -244,6 +248,8 @@ def file_number(table, key, where, positive=False, minimum=None):
         raise LedlibError(f"{where}: field '{key}': {value:g} must be > 0")
     if minimum is not None and value < minimum:
         raise LedlibError(f"{where}: field '{key}': {value:g} must be >= {minimum:g}")
+    if maximum is not None and value > maximum:
+        raise LedlibError(f"{where}: field '{key}': {value:g} must be <= {maximum:g}")
     return value
 
 

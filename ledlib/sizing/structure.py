@@ -300,9 +300,8 @@ class Structure:
         >>> round(float(load_structure().with_payload(1.5).link_masses_kg()[-1]), 4)
         2.9629
         """
-        payload_kg = file_number({"payload_kg": payload_kg}, "payload_kg", "with_payload", minimum=0.0)
-        if payload_kg > MAX_PAYLOAD_KG:
-            raise LedlibError(f"with_payload: field 'payload_kg': {payload_kg:g} must be <= {MAX_PAYLOAD_KG:g}")
+        payload_kg = file_number({"payload_kg": payload_kg}, "payload_kg", "with_payload", minimum=0.0,
+                                 maximum=MAX_PAYLOAD_KG)
         return replace(self, payload_kg=payload_kg)
 
     def relocated(self, joints, onto_link=1, transmission_efficiency=0.9):
