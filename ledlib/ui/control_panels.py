@@ -26,6 +26,7 @@ from ..control import ALL_STRATEGIES, case_reference, load_drives, make_controll
 from ..control.results import tracking_stats
 from ..errors import LedlibError
 from ..model.robot_file import load_robot
+from ..validate import real_number
 from ..viz.series import plot_joint_series
 from .canvas import kept_limits, set_moving
 from .panel import Panel, _title_at_top, slider
@@ -92,6 +93,8 @@ def control_response(case, strategy, speed, omega_rad_s, mismatch_pct):
     (True, 4)
     >>> print(control_response("1", "pd", 1.0, 90.0, 0.0).error[:42])
     simulate: step dt_s = 0.005 s is too large
+    >>> print(control_response("1", "pd", "fast", 20.0, 0.0).error)
+    control_response: speed: 'fast' is not a number
     >>> control_response("3", "pd", 1.0, 20.0, 0.0)
     Traceback (most recent call last):
     ...
@@ -101,6 +104,11 @@ def control_response(case, strategy, speed, omega_rad_s, mismatch_pct):
     if case not in ("1", "2"):
         raise LedlibError(f"control_response: unknown case {case!r}: choose 1 or 2")
     robot, drives, table = _setup(case)
+    try:
+        speed, omega_rad_s, mismatch_pct = (real_number(value, name, "control_response") for value, name in (
+            (speed, "speed"), (omega_rad_s, "omega_rad_s"), (mismatch_pct, "mismatch_pct")))
+    except LedlibError as err:   # the title below prints them: what is not a number is the whole answer
+        return ControlResponse(error=str(err), title=f"{CASE_TITLES[case]}, 7..9, {strategy}")
     title = f"{CASE_TITLES[case]}, 7..9, {strategy}, speed x{speed:g}, ω = {omega_rad_s:g} rad/s, " \
             f"model masses {mismatch_pct:+g} %"
     try:
