@@ -253,6 +253,10 @@ class ComputedTorque(_Base):
             raise LedlibError(f"{where}: drives must be a ledlib.control.Drives, got {type(self.drives).__name__}")
         object.__setattr__(self, "omega_rad_s", _gains(self.omega_rad_s, self.drives.n, "omega_rad_s", where))
         object.__setattr__(self, "zeta", _gains(self.zeta, self.drives.n, "zeta", where))
+        with np.errstate(over="ignore"):
+            if not (np.isfinite(self.kp_per_s2).all() and np.isfinite(self.kd_per_s).all()):
+                raise LedlibError(f"{where}: omega_rad_s {self.omega_rad_s.max():g} rad/s gives gains beyond any "
+                                  f"float: lower it")
         object.__setattr__(self, "name", "computed-torque" + {"full": "", "diagonal": "-diagonal",
                                                               "drives": "-drives-only"}[self.inertia])
         self._check(where)
@@ -339,6 +343,10 @@ def pd_gains(robot, drives, q, omega_rad_s=DEFAULT_OMEGA_RAD_S, zeta=DEFAULT_ZET
     >>> kp, kd = pd_gains(paper_arm(), load_drives(), np.zeros((1, 4)), omega_rad_s=10.0)
     >>> kp.round(1).tolist(), kd.round(2).tolist()
     ([264.7, 327.1, 61.6, 18.5], [52.94, 65.41, 12.32, 3.7])
+    >>> pd_gains(paper_arm(), load_drives(), np.zeros((1, 4)), omega_rad_s=1e300)
+    Traceback (most recent call last):
+    ...
+    ledlib.errors.LedlibError: pd_gains: omega_rad_s 1e+300 rad/s gives gains beyond any float: lower it
     """
     where = "pd_gains"
     drives.check_joints(robot.n, where)
@@ -346,7 +354,11 @@ def pd_gains(robot, drives, q, omega_rad_s=DEFAULT_OMEGA_RAD_S, zeta=DEFAULT_ZET
     damping = _gains(zeta, robot.n, "zeta", where)
     D = robot.inertia_matrix(np.atleast_2d(q))
     M = np.einsum("nii->ni", D).max(axis=0) + drives.reflected_inertia_kg_m2
-    return M * omega**2, 2 * damping * omega * M
+    with np.errstate(over="ignore"):   # an absurd ω: said below, in one line
+        kp, kd = M * omega**2, 2 * damping * omega * M
+    if not (np.isfinite(kp).all() and np.isfinite(kd).all()):
+        raise LedlibError(f"{where}: omega_rad_s {omega.max():g} rad/s gives gains beyond any float: lower it")
+    return kp, kd
 
 
 def make_controller(strategy, robot, drives, model=None, omega_rad_s=DEFAULT_OMEGA_RAD_S, zeta=DEFAULT_ZETA,
