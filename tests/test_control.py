@@ -306,12 +306,12 @@ def test_model_terms_of_a_fast_model_come_from_one_checked_call():
 
 def test_gains_beyond_any_float_are_one_line_errors_not_overflows():
     robot, drives = paper_arm(), load_drives()
+    ref = hold_reference([0.0, 0.5, -1.0, 0.5], 0.1, 0.01)
     with warnings.catch_warnings():
         warnings.simplefilter("error")   # no overflow warning on the way to the message
-        with pytest.raises(LedlibError, match=r"^pd_gains: omega_rad_s 1e\+300 rad/s gives gains beyond any float"):
+        with pytest.raises(LedlibError, match=r"^pd_gains: omega_rad_s of joint 1 is 1e\+300: .* <= 1e\+100$"):
             pd_gains(robot, drives, np.zeros((1, 4)), omega_rad_s=1e300)
-        with pytest.raises(LedlibError, match=r"^ComputedTorque: omega_rad_s 1e\+200 rad/s gives gains beyond"):
+        with pytest.raises(LedlibError, match=r"^ComputedTorque: omega_rad_s of joint 1 is 1e\+200: .* <= 1e\+100$"):
             ComputedTorque(drives, robot, omega_rad_s=1e200)
-        ref = hold_reference([0.0, 0.5, -1.0, 0.5], 0.1, 0.01)
-        with pytest.raises(LedlibError, match="linearised about the reference is not finite"):
-            simulate(robot, drives, [PD(drives, 1.7e308, 1.7e308)], ref)
+        with pytest.raises(LedlibError, match=r"^PD: kp_Nm_per_rad of joint 1 is 1\.7e\+308"):
+            simulate(robot, drives, [PD(drives, 1.7e308, 1.7e308)], ref)   # was numpy's LinAlgError from eigvals

@@ -326,11 +326,7 @@ class ClosedLoop:
         reference = tuple(np.tile(x, (4 * n, 1)) for x in (base_q, base_qd, base_qdd))
         qdd = self.accelerations(q, qd, kk, self.layout(rows), reference, saturate=False)[0]
         qdd = qdd.reshape(4 * n, P * S, n)
-        with np.errstate(over="ignore", invalid="ignore"):   # not finite: said below, in one line
-            jacobian = (qdd[:2 * n] - qdd[2 * n:]) / (2 * eps)                   # (2n, PS, n): d q̈ / d x_i
-        if not np.isfinite(jacobian).all():
-            raise LedlibError("simulate: the closed loop linearised about the reference is not finite: the gains "
-                              "(or the model's numbers) are beyond what floats can hold; lower them")
+        jacobian = (qdd[:2 * n] - qdd[2 * n:]) / (2 * eps)                       # (2n, PS, n): d q̈ / d x_i
         A = np.zeros((P * S, 2 * n, 2 * n))
         A[:, :n, n:] = np.eye(n)
         A[:, n:, :] = jacobian.transpose(1, 2, 0)

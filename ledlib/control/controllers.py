@@ -46,6 +46,8 @@ ALL_STRATEGIES = (*STRATEGIES, "computed-torque-drives-only")
 #: Default closed-loop natural frequency, rad/s, and damping ratio.
 DEFAULT_OMEGA_RAD_S = 20.0
 DEFAULT_ZETA = 1.0
+#: The largest gain (of any unit) a controller takes: squared, or times an arm's inertia, it stays a float.
+MAX_GAIN = 1e100
 
 
 class Controller(Protocol):
@@ -65,9 +67,10 @@ def _gains(values, n, name, where):
         real_array(values, name, where)
     if gains.shape != (n,):
         raise LedlibError(f"{where}: {name} has shape {gains.shape}: give one number or one per joint ({n})")
-    bad = np.flatnonzero(~(gains > 0))
-    if bad.size:
-        raise LedlibError(f"{where}: {name} of joint {bad[0] + 1} is {gains[bad[0]]:g}: gains must be > 0")
+    for bad, rule in ((~(gains > 0), "> 0"), (gains > MAX_GAIN, f"<= {MAX_GAIN:g}")):
+        if bad.any():
+            j = int(np.flatnonzero(bad)[0])
+            raise LedlibError(f"{where}: {name} of joint {j + 1} is {gains[j]:g}: gains must be {rule}")
     out = np.array(gains, dtype=float)
     out.flags.writeable = False
     return out
@@ -253,10 +256,6 @@ class ComputedTorque(_Base):
             raise LedlibError(f"{where}: drives must be a ledlib.control.Drives, got {type(self.drives).__name__}")
         object.__setattr__(self, "omega_rad_s", _gains(self.omega_rad_s, self.drives.n, "omega_rad_s", where))
         object.__setattr__(self, "zeta", _gains(self.zeta, self.drives.n, "zeta", where))
-        with np.errstate(over="ignore"):
-            if not (np.isfinite(self.kp_per_s2).all() and np.isfinite(self.kd_per_s).all()):
-                raise LedlibError(f"{where}: omega_rad_s {self.omega_rad_s.max():g} rad/s gives gains beyond any "
-                                  f"float: lower it")
         object.__setattr__(self, "name", "computed-torque" + {"full": "", "diagonal": "-diagonal",
                                                               "drives": "-drives-only"}[self.inertia])
         self._check(where)
@@ -343,10 +342,6 @@ def pd_gains(robot, drives, q, omega_rad_s=DEFAULT_OMEGA_RAD_S, zeta=DEFAULT_ZET
     >>> kp, kd = pd_gains(paper_arm(), load_drives(), np.zeros((1, 4)), omega_rad_s=10.0)
     >>> kp.round(1).tolist(), kd.round(2).tolist()
     ([264.7, 327.1, 61.6, 18.5], [52.94, 65.41, 12.32, 3.7])
-    >>> pd_gains(paper_arm(), load_drives(), np.zeros((1, 4)), omega_rad_s=1e300)
-    Traceback (most recent call last):
-    ...
-    ledlib.errors.LedlibError: pd_gains: omega_rad_s 1e+300 rad/s gives gains beyond any float: lower it
     """
     where = "pd_gains"
     drives.check_joints(robot.n, where)
@@ -354,11 +349,7 @@ def pd_gains(robot, drives, q, omega_rad_s=DEFAULT_OMEGA_RAD_S, zeta=DEFAULT_ZET
     damping = _gains(zeta, robot.n, "zeta", where)
     D = robot.inertia_matrix(np.atleast_2d(q))
     M = np.einsum("nii->ni", D).max(axis=0) + drives.reflected_inertia_kg_m2
-    with np.errstate(over="ignore"):   # an absurd ω: said below, in one line
-        kp, kd = M * omega**2, 2 * damping * omega * M
-    if not (np.isfinite(kp).all() and np.isfinite(kd).all()):
-        raise LedlibError(f"{where}: omega_rad_s {omega.max():g} rad/s gives gains beyond any float: lower it")
-    return kp, kd
+    return M * omega**2, 2 * damping * omega * M
 
 
 def make_controller(strategy, robot, drives, model=None, omega_rad_s=DEFAULT_OMEGA_RAD_S, zeta=DEFAULT_ZETA,
