@@ -197,8 +197,11 @@ def test_check_output_path_refuses_a_link_loop_a_socket_and_a_block_device(tmp_p
 # 2. Interrupted writes -------------------------------------------------------------------------
 
 SLOW_WRITE = textwrap.dedent("""\
-    import sys, time
+    import signal, sys, time
     import numpy as np
+    # Ctrl-C as a terminal delivers it: a shell starts background jobs with SIGINT ignored, and Python then
+    # installs no KeyboardInterrupt for it (a CI runner may launch the tests so)
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     import ledlib.cases.report
     from ledlib.cli import main
 
