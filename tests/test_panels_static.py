@@ -275,6 +275,64 @@ def test_case_panel_redraw_draws_only_what_moves_while_the_axes_hold(control, st
     assert figure_png(fig) == quick and full_draws == [1]
 
 
+def _titled(title, label, y):
+    """A figure with a moving curve, title and legend below the axes (as the sizing panel draws them)."""
+    fig = Figure(figsize=(3, 2.5), layout="constrained")
+    ax = fig.subplots()
+    (line,) = ax.plot([0, 1], y, label=label)
+    ax.set_ylim(0, 2)
+    ax.set_title(title)
+    legend = ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.15))
+    set_moving(fig, [line, ax.title, legend])
+    return fig
+
+
+def test_a_text_that_looks_the_same_is_pasted_back_and_what_changed_is_drawn(monkeypatch):
+    """Blitted texts and legends, pasted or drawn anew, give the bytes of a fresh drawing at every step."""
+    from matplotlib.legend import Legend
+    from matplotlib.text import Text
+
+    drawn = []
+    for kind in (Text, Legend):
+        monkeypatch.setattr(kind, "draw", lambda self, renderer, draw=kind.draw: (drawn.append(self),
+                                                                                  draw(self, renderer))[1])
+    fig = _titled("first", "a", [0, 1])
+    figure_png(fig)
+    line, legend = fig.axes[0].get_lines()[0], fig.axes[0].get_legend()
+    pasted = []
+    for title, label, y in [("first", "a", [1, 0]), ("second", "a", [1, 0]), ("first", "a", [0.5, 1]),
+                            ("first", "b", [0.5, 1])]:
+        line.set_ydata(y)
+        fig.axes[0].title.set_text(title)
+        legend.get_texts()[0].set_text(label)
+        drawn.clear()
+        shown = figure_png(fig)
+        pasted.append([artist in drawn for artist in (fig.axes[0].title, legend)] == [False, False])
+        assert shown == figure_png(_titled(title, label, y)), f"{title}, {label}, {y}"
+    assert pasted == [True, False, False, False]  # only the first step left both texts as they were
+
+
+def test_an_unclipped_moving_artist_keeps_every_text_drawn():
+    fig = _titled("first", "a", [0, 1])
+    line = fig.axes[0].get_lines()[0]
+    line.set_clip_on(False)  # it may now draw over the title or the legend
+    figure_png(fig)
+    figure_png(fig)
+    assert not canvas._STAMPS[fig]
+
+
+def test_a_figure_with_moving_artists_is_not_kept_alive_by_them():
+    import gc
+    import weakref
+
+    fig = _titled("first", "a", [0, 1])
+    figure_png(fig)
+    gone = weakref.ref(fig)
+    del fig
+    gc.collect()
+    assert gone() is None
+
+
 def test_a_change_outside_the_moving_artists_draws_the_figure_whole():
     fig = Figure(figsize=(3, 2))
     ax = fig.subplots()

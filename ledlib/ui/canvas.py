@@ -7,6 +7,12 @@ pixels, and later draws only the moving artists over a copy of them — matplotl
 done on the Agg canvas. The kept pixels are used only while nothing else in the figure has
 changed: any change to an artist that is not moving (a new axis limit, a title) marks the
 figure stale, and the next PNG is drawn whole (and its background kept anew).
+
+Text is most of what a redraw over the kept background costs (a legend's layout and glyphs
+took ~20 ms each on the slow test machine, a curve ~1 ms). So a moving text or legend that
+looks as it did when last drawn, over the same background, and that no other moving artist can
+reach is pasted back as the pixels it drew then (:func:`_draw_moving`), which are the pixels a
+new drawing gives.
 """
 
 import base64
@@ -14,9 +20,12 @@ import io
 import math
 import weakref
 
-#: Figure → its moving artists, and figure → (canvas size, dpi, kept background).
+#: Figure → weak references to its moving artists (an artist holds its figure: a strong one would
+#: keep every figure ever drawn alive here), figure → (canvas size, dpi, kept background), and
+#: figure → {moving text or legend: (its look, the pixels it drew)}, kept with the background.
 _MOVING = weakref.WeakKeyDictionary()
 _BACKGROUND = weakref.WeakKeyDictionary()
+_STAMPS = weakref.WeakKeyDictionary()
 
 
 def set_moving(fig, artists):
@@ -51,8 +60,9 @@ def set_moving(fig, artists):
         if isinstance(artist, Legend):  # drawn by the legend: they need not be named, only kept from staling
             for text in artist.get_texts():
                 text.set_animated(True)
-    _MOVING[fig] = sorted(artists, key=lambda artist: artist.get_zorder())
+    _MOVING[fig] = [weakref.ref(artist) for artist in sorted(artists, key=lambda artist: artist.get_zorder())]
     _BACKGROUND.pop(fig, None)
+    _STAMPS.pop(fig, None)
 
 
 def figure_png(fig, dpi=100):
@@ -93,7 +103,7 @@ def figure_png(fig, dpi=100):
     if kept != dpi:
         fig.dpi = dpi
     try:
-        moving = _MOVING.get(fig, [])
+        moving = [artist for artist in (ref() for ref in _MOVING.get(fig, ())) if artist is not None]
         size = (canvas.get_width_height(physical=True), dpi)
         background = _BACKGROUND.get(fig)
         if moving and background is not None and background[0] == size and not fig.stale:
@@ -103,9 +113,8 @@ def figure_png(fig, dpi=100):
             canvas.draw()  # everything but the moving artists; the layout engine runs here
             if moving:
                 _BACKGROUND[fig] = (size, canvas.copy_from_bbox(fig.bbox))
-        renderer = canvas.get_renderer()
-        for artist in moving:
-            artist.draw(renderer)
+                _STAMPS[fig] = weakref.WeakKeyDictionary()
+        _draw_moving(canvas, moving, _STAMPS.get(fig))
         fig.stale = False  # all drawn (a legend's draw marks its axes stale, as Figure.draw's own pass does)
         image = Image.frombuffer("RGBA", size[0], canvas.buffer_rgba())
         buffer = io.BytesIO()
@@ -114,7 +123,85 @@ def figure_png(fig, dpi=100):
         if kept != dpi:
             fig.dpi = kept
             _BACKGROUND.pop(fig, None)
+            _STAMPS.pop(fig, None)
     return buffer.getvalue()
+
+
+def _draw_moving(canvas, moving, stamps):
+    """Draw the moving artists in order over the background; paste back a text or legend that looks the same.
+
+    A visible text or legend (:func:`_look`) whose pixels no other moving artist can reach —
+    outside the clip box of every moving artist that is not text, and apart from the other
+    kept texts — is kept after drawing as the pixels of its box, keyed by its look. Drawn again
+    with the same look over the same background (``stamps`` is emptied with the background),
+    those pixels are what a drawing gives, so they are pasted instead. With a moving artist
+    that is not clipped (it may draw anywhere), nothing is kept.
+
+    Parameters
+    ----------
+    canvas : matplotlib.backends.backend_agg.FigureCanvasAgg
+        Holding the background (kept pixels restored, or a whole drawing).
+    moving : list of matplotlib.artist.Artist
+        In drawing order.
+    stamps : weakref.WeakKeyDictionary or None
+        Artist → (look, pixels); None keeps nothing.
+    """
+    renderer = canvas.get_renderer()
+    others = [artist for artist in moving if _look(artist) is None]
+    reach = [artist.get_clip_box() if artist.get_clip_on() else None for artist in others if artist.get_visible()]
+    if any(box is None for box in reach):
+        stamps = None
+    boxes = []
+    for artist in moving:
+        look = None if stamps is None else _look(artist)
+        kept = None if look is None else stamps.get(artist)
+        if kept is not None and kept[0] == look:
+            canvas.restore_region(kept[2])
+            boxes.append((artist, kept[1]))
+            continue
+        artist.draw(renderer)
+        if look is None:
+            continue
+        box = artist.get_window_extent(renderer).padded(2)
+        stamps.pop(artist, None)
+        if box.width > 2 and box.height > 2 and not any(box.overlaps(clip) for clip in reach):
+            stamps[artist] = (look, box, canvas.copy_from_bbox(box))
+            boxes.append((artist, box))
+    for k, (artist, box) in enumerate(boxes):   # overlapping kept texts would paste over each other
+        if any(box.overlaps(other) for j, (_, other) in enumerate(boxes) if j != k):
+            stamps.pop(artist, None)
+
+
+def _look(artist):
+    """What the pixels of a visible moving text or legend depend on beyond the background; None for others.
+
+    A text: its string, where it sits on the canvas, its colour, font, angle, alignment and
+    alpha (a text with a box patch, or an annotation's arrow, is not kept). A legend: where it
+    is anchored and the looks of its texts (its handles are copies, made with it).
+
+    >>> from matplotlib.figure import Figure
+    >>> ax = Figure().subplots()
+    >>> _look(ax.title)[0], _look(ax.plot([0, 1])[0])
+    ('', None)
+    """
+    from matplotlib.legend import Legend
+    from matplotlib.text import Text
+    if not artist.get_visible():
+        return None
+    if isinstance(artist, Legend):
+        return ("legend", artist._loc, artist.get_bbox_to_anchor().bounds,
+                tuple(_text_look(text, placed=False) for text in artist.get_texts()))
+    if type(artist) is Text and artist.get_bbox_patch() is None:
+        return _text_look(artist)
+    return None
+
+
+def _text_look(text, placed=True):
+    """A text's string, colour, font, angle, alignment and alpha, and (``placed``) its place on the canvas."""
+    from matplotlib.colors import to_rgba
+    where = tuple(text.get_transform().transform(text.get_unitless_position())) if placed else ()
+    return (text.get_text(), where, to_rgba(text.get_color()), hash(text.get_fontproperties()), text.get_rotation(),
+            text.get_horizontalalignment(), text.get_verticalalignment(), text.get_alpha(), text.get_visible())
 
 
 def _from_the_grid(fig):
