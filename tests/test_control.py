@@ -313,5 +313,8 @@ def test_gains_beyond_any_float_are_one_line_errors_not_overflows():
             pd_gains(robot, drives, np.zeros((1, 4)), omega_rad_s=1e300)
         with pytest.raises(LedlibError, match=r"^ComputedTorque: omega_rad_s of joint 1 is 1e\+200: .* <= 1e\+100$"):
             ComputedTorque(drives, robot, omega_rad_s=1e200)
+        for kp, kd in ((1e100, 1e100), (1e100, 1.0)):   # allowed gains, far too stiff for the step: said so,
+            with pytest.raises(LedlibError, match=r"^simulate: step dt_s = 0.01 s is too large"):  # not "unstable"
+                simulate(robot, drives, [PD(drives, kp, kd)], ref)   # from the rounding of the linearisation
         with pytest.raises(LedlibError, match=r"^PD: kp_Nm_per_rad of joint 1 is 1\.7e\+308"):
             simulate(robot, drives, [PD(drives, 1.7e308, 1.7e308)], ref)   # was numpy's LinAlgError from eigvals

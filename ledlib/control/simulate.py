@@ -31,6 +31,9 @@ from .closed_loop import ClosedLoop
 MAX_RATE_STEP = 1.0
 #: A mode holding a reference pose that grows faster than this (1/s) makes the gains "unstable".
 UNSTABLE_RATE = 1e-3
+#: ... and faster than this times the fastest mode there: below it, a growth is the rounding of the
+#: linearisation (its finite differences resolve ~1e-10 of the fastest rate), not a mode of the arm.
+RESOLVED_RATE = 1e-8
 #: Reference samples the linearisation looks at, evenly spread over the run (both ends included).
 CHECK_POINTS = 12
 
@@ -144,6 +147,7 @@ def check_step(loop, dt_s, labels):
     k = np.unique(np.linspace(0, K2, CHECK_POINTS).round().astype(int))
     rest = loop.rates(k, at_rest=True)
     growth = rest.real.max(axis=2)                                            # (P, S)
+    growth[growth <= RESOLVED_RATE * np.abs(rest).max(axis=2)] = 0.0
     if growth.max() > UNSTABLE_RATE:
         p, s = np.unravel_index(int(np.argmax(growth)), growth.shape)
         raise LedlibError(
