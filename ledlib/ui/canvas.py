@@ -290,10 +290,10 @@ def round_limit(value, up):
     return min(r for r in rounded if r >= value) if up else max(r for r in rounded if r <= value)
 
 
-def kept_limits(kept, low, high):
+def kept_limits(kept, low, high, margin=0.05):
     """Axis limits ``kept``, a side moved only where the data leave it.
 
-    The side moves past the data by a twentieth of their range, out to a round value
+    The side moves past the data by ``margin`` of their range, out to a round value
     (:func:`round_limit`), so a slider moved on step by step widens the axis seldom (each
     widening is a whole redraw, :func:`figure_png`), and the same data always give the same
     limits. ``kept = (inf, -inf)`` keeps nothing: round limits around the data.
@@ -304,6 +304,9 @@ def kept_limits(kept, low, high):
         The limits to keep, in the data's unit.
     low, high : float
         The data's smallest and largest value.
+    margin : float
+        Fraction of the data's range added past each end before rounding; 0 for an axis whose
+        ends are the data's own (a time axis from the start to the end of a cycle).
 
     Returns
     -------
@@ -315,8 +318,11 @@ def kept_limits(kept, low, high):
     ((-5.0, 50.0), (-5.0, 75.0))
     >>> kept_limits((math.inf, -math.inf), -3.2, 39.9)   # 5 % of the range past each end
     (-7.5, 50.0)
+    >>> kept_limits((math.inf, -math.inf), 0.0, 7.5, margin=0)   # a cycle's time: from its start to its end
+    (0.0, 7.5)
     """
     lo, hi = kept
-    margin = 0.05 * (high - low) or 0.05 * abs(high) or 1.0  # a flat curve still gets an axis of some height
-    return (lo if lo <= low else round_limit(low - margin, up=False),
-            hi if high <= hi else round_limit(high + margin, up=True))
+    span = (high - low) or abs(high) or 20.0  # a flat curve still gets an axis of some height
+    pad = margin * span or (0.0 if high > low else 0.05 * span)
+    return (lo if lo <= low else round_limit(low - pad, up=False),
+            hi if high <= hi else round_limit(high + pad, up=True))

@@ -187,16 +187,17 @@ def report_figures(result):
             ("Mass loop: the drive masses the arm carried, round by round", loop)]
 
 
-#: The panel's figures, per joint: what each draws, how it moves to another sizing, how far it reaches.
-_KINDS = ((plot_operating_points, update_operating_points, operating_points_extent, 4.0),
-          (plot_gear_load, update_gear_load, gear_load_extent, 4.0))
+#: The panel's figures, per joint: what each draws, how it moves to another sizing, how far it reaches,
+#: its height (inches) and the margins of its x and y limits (the gear load's x is a cycle's time).
+_KINDS = ((plot_operating_points, update_operating_points, operating_points_extent, 4.0, (0.05, 0.05)),
+          (plot_gear_load, update_gear_load, gear_load_extent, 4.0, (0.0, 0.05)))
 
 
 def _joint_figures(result):
     """The operating-points and gear-load figures, one axes per joint: [(figure, artists per axes)] * 2."""
     n = len(result.selections)
     drawn = []
-    for plot, _, _, height in _KINDS:
+    for plot, _, _, height, _ in _KINDS:
         fig = Figure(figsize=(3.4 * n, height), layout="constrained")
         drawn.append((fig, [plot(ax, series, sel) for ax, series, sel
                             in zip(fig.subplots(1, n), result.series, result.selections, strict=True)]))
@@ -214,10 +215,10 @@ def _moving_figures(result):
 
 def _keep_limits(drawn, result, limits):
     """Each axes at its kept limits (:func:`ledlib.ui.canvas.kept_limits`); one already there is left alone."""
-    for (fig, _), (*_, extent, _), kept_axes in zip(drawn, _KINDS, limits, strict=True):
+    for (fig, _), (*_, extent, _, margins), kept_axes in zip(drawn, _KINDS, limits, strict=True):
         for ax, series, sel, kept in zip(fig.axes, result.series, result.selections, kept_axes, strict=True):
-            for axis, side, (low, high) in zip("xy", kept, extent(series, sel), strict=True):
-                new = kept_limits(side, low, high)
+            for axis, side, (low, high), margin in zip("xy", kept, extent(series, sel), margins, strict=True):
+                new = kept_limits(side, low, high, margin)
                 if getattr(ax, f"get_{axis}lim")() != new:
                     getattr(ax, f"set_{axis}lim")(new)
 
