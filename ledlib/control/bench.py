@@ -1,8 +1,10 @@
-"""How fast the closed loop simulates: one run, and a batched sweep of many scenarios.
+"""How fast the closed loop simulates: one run, the same run compiled, and a batched sweep of many scenarios.
 
-Simulated seconds per wall second for one scenario, and for a sweep of case I (speed factors ×
-strategies) advanced as one (S, n) state. The closed forms are compiled before the clock starts
-(their one-off cost, about 0.5 s per distinct model, is reported apart). Wall-clock figures
+Simulated seconds per wall second for one scenario (batched numpy, and compiled with numba when
+it is installed: :mod:`ledlib.control.compiled`), and for a sweep of case I (speed factors ×
+strategies) advanced as one (S, n) state. The closed forms, and the compiled loop, are compiled
+before the clock starts (their one-off cost, about 0.5 s per distinct model and a few seconds
+for the compiled loop, is reported apart). Wall-clock figures
 depend on the machine and its load; ``python -m ledlib bench`` shows them beside the others.
 """
 
@@ -39,15 +41,17 @@ def control_benchmark(speeds=10, strategies=STRATEGIES, dt_s=DEFAULT_STEP_S, par
     pandas.DataFrame
         Columns ``what``, ``scenarios``, ``steps``, ``simulated_s`` (sum over the scenarios),
         ``wall_s``, ``simulated_s_per_wall_s``, ``compile_s`` (once per model, not in wall_s).
+        The compiled run's row is there when numba is.
 
     Examples
     --------
     >>> table = control_benchmark(speeds=2, strategies=("pd", "computed-torque"), part="case")
-    >>> table.scenarios.tolist(), list(table.columns)[:3]
-    ([1, 4], ['what', 'scenarios', 'steps'])
+    >>> table.scenarios.tolist()[-1], list(table.columns)[:3]
+    (4, ['what', 'scenarios', 'steps'])
     """
     from ..cases import build_case
     from ..model.robot_file import load_robot
+    from . import compiled
     from .drives import load_drives
     from .model import fast_model
 
@@ -60,18 +64,24 @@ def control_benchmark(speeds=10, strategies=STRATEGIES, dt_s=DEFAULT_STEP_S, par
     compile_s = time.perf_counter() - start
     factors = np.linspace(1.0, 2.5, speeds)
     controllers = [make_controller(name, robot, drives, poses=table.q) for name in strategies]
-    jobs = [("one run: case I, computed torque, speed x1", [make_controller("computed-torque", robot, drives)],
-             case_reference(table, 1.0, dt_s, part)),
+    one = ([make_controller("computed-torque", robot, drives)], case_reference(table, 1.0, dt_s, part))
+    jobs = [("one run: case I, computed torque, speed x1", *one, False),
+            *([("the same run, compiled (numba)", *one, True)] if compiled.available() else []),
             (f"sweep: case I, {speeds} speeds x {len(strategies)} strategies", controllers * speeds,
-             case_reference(table, np.repeat(factors, len(strategies)), dt_s, part))]
+             case_reference(table, np.repeat(factors, len(strategies)), dt_s, part), False)]
     rows = []
-    for what, ctrl, reference in jobs:
+    for what, ctrl, reference, in_machine_code in jobs:
+        if in_machine_code:
+            start = time.perf_counter()
+            simulate(robot, drives, ctrl, reference, compiled=True)   # compiles the loop (once per process)
+            loop_compile_s = time.perf_counter() - start
         best = np.inf
         for _ in range(repeat):
             start = time.perf_counter()
-            simulate(robot, drives, ctrl, reference)
+            simulate(robot, drives, ctrl, reference, compiled=in_machine_code)
             best = min(best, time.perf_counter() - start)
         simulated = float(np.sum(np.minimum(reference.duration_s, reference.steps * reference.dt_s)))
         rows.append({"what": what, "scenarios": reference.S, "steps": reference.steps, "simulated_s": simulated,
-                     "wall_s": best, "simulated_s_per_wall_s": simulated / best, "compile_s": compile_s})
+                     "wall_s": best, "simulated_s_per_wall_s": simulated / best,
+                     "compile_s": compile_s + (loop_compile_s if in_machine_code else 0.0)})
     return pd.DataFrame(rows)

@@ -25,6 +25,7 @@ import numpy as np
 
 from ..errors import LedlibError
 from ..validate import sample_array
+from . import compiled as compiled_loop
 from .closed_loop import ClosedLoop
 
 #: Largest |λ| dt allowed, λ the fastest mode of the linearised closed loop (RK4 is stable to ~2.8).
@@ -167,7 +168,8 @@ def check_step(loop, dt_s, labels):
     return rate
 
 
-def simulate(plant, drives, controllers, reference, q0=None, qd0=None, labels=None, fast=True, check=True):
+def simulate(plant, drives, controllers, reference, q0=None, qd0=None, labels=None, fast=True, check=True,
+             compiled=False):
     """Simulate S scenarios of the arm with drives under control, batched, with fixed-step RK4.
 
     Parameters
@@ -188,6 +190,11 @@ def simulate(plant, drives, controllers, reference, q0=None, qd0=None, labels=No
         Evaluate the plant and the models by their compiled closed forms (same numbers).
     check : bool
         Run the stability and step checks first (:func:`check_step`).
+    compiled : bool
+        Run the steps compiled with numba where that applies (:mod:`ledlib.control.compiled`:
+        one scenario, a built-in controller, ``fast``): the same numbers to rounding, 50 to 100
+        times faster a run after a first one that compiles for a few seconds; else, and without
+        numba, the batched loop.
 
     Returns
     -------
@@ -220,8 +227,14 @@ def simulate(plant, drives, controllers, reference, q0=None, qd0=None, labels=No
     K = reference.steps
     record = {key: np.empty((K + 1, S, n)) for key in ("q", "qd", "tau")}
     saturated = np.empty((K + 1, S, n), dtype=bool)
-    with np.errstate(over="ignore", invalid="ignore"):   # a diverging state is reported below, by scenario
-        _integrate(loop, q, qd, K, dt, record, saturated, labels)
+    found = compiled_loop.plan(loop) if compiled else None
+    if found is not None:
+        how, *diverged = compiled_loop.run_compiled(loop, found, q, qd, K, dt, record, saturated)
+        if how is not None:
+            raise _diverged(labels, *diverged)
+    else:
+        with np.errstate(over="ignore", invalid="ignore"):   # a diverging state is reported below, by scenario
+            _integrate(loop, q, qd, K, dt, record, saturated, labels)
     return Simulation(t_s=reference.t_s[::2].copy(), q=record["q"], qd=record["qd"], q_ref=reference.q[::2].copy(),
                       qd_ref=reference.qd[::2].copy(), motor_torque_Nm=record["tau"],
                       joint_torque_Nm=record["tau"] * drives.torque_gain, saturated=saturated,

@@ -114,7 +114,8 @@ def control_response(case, strategy, speed, omega_rad_s, mismatch_pct):
     try:
         model = mismatched_model(robot, mismatch_pct)
         controller = make_controller(strategy, robot, drives, model, omega_rad_s, poses=table.q)
-        run = simulate(robot, drives, [controller], case_reference(table, speed, part="case"), labels=[strategy])
+        run = simulate(robot, drives, [controller], case_reference(table, speed, part="case"), labels=[strategy],
+                       compiled=True)   # compiled once per process, then a run in milliseconds: live
     except LedlibError as err:
         return ControlResponse(error=str(err), title=title)
     return ControlResponse(error=None, title=title, t=run.t_s, error_mrad=1e3 * run.error_rad[:, 0],
