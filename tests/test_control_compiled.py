@@ -12,6 +12,7 @@ from ledlib.cases import build_case
 from ledlib.control import (
     ALL_STRATEGIES,
     PD,
+    ComputedTorque,
     Drive,
     Drives,
     ZeroTorque,
@@ -72,10 +73,12 @@ def test_the_torque_limits_and_the_initial_error_as_the_batched_loop(case1):
                              compiled=True))
 
 
-def test_no_control_and_other_drives_as_the_batched_loop():
+def test_no_control_and_other_drives_as_the_batched_loop(case1):
     slow = DRIVES.replace(2, gear_ratio=80.0, coulomb_Nm=3.0)
-    ref = hold_reference(POSE, 0.5)
-    for controller in (ZeroTorque(slow), make_controller("computed-torque", ROBOT, slow)):
+    ref = case_reference(case1, 2.0, part="case")   # moving: friction at work
+    for controller in (ZeroTorque(slow), make_controller("computed-torque", ROBOT, slow),
+                       ComputedTorque(DRIVES, ROBOT, omega_rad_s=[20.0, 25.0, 30.0, 15.0], zeta=0.8,
+                                      compensate_friction=False)):   # drives it believes other than the plant's
         _agree(simulate(ROBOT, slow, [controller], ref, check=False),   # unheld, the arm falls: no stability check
                simulate(ROBOT, slow, [controller], ref, check=False, compiled=True))
 
