@@ -19,6 +19,7 @@ from PIL import Image
 
 from ledlib.cases import paper_case, torque_stats
 from ledlib.ui import canvas, case_panels, inertia_panels, kinematics_panels
+from ledlib.ui import limits as axis_limits
 from ledlib.ui.canvas import figure_png, figures_png, set_moving
 from ledlib.ui.panel import Panel, slider, text_figure
 
@@ -189,14 +190,14 @@ def test_case_panel_default_limits_are_round_values_around_the_curves(case_panel
                                                  (-3.2, True, -3.0), (0.22, True, 0.3), (1000.0, True, 1000.0),
                                                  (0.0, True, 0.0), (7.6, True, 10.0)])
 def test_round_limits_follow_the_1_1p5_2_3_5_7p5_ladder(value, up, expected):
-    assert canvas.round_limit(value, up) == pytest.approx(expected)
+    assert axis_limits.round_limit(value, up) == pytest.approx(expected)
 
 
 def test_kept_limits_move_only_the_side_a_curve_leaves_and_never_collapse():
-    assert canvas.kept_limits((-5.0, 50.0), -1.0, 49.0) == (-5.0, 50.0)
-    assert canvas.kept_limits((-5.0, 50.0), -1.0, 52.0) == (-5.0, 75.0)  # 52 + 5 % of 53: up to 75
-    assert canvas.kept_limits((-5.0, 50.0), -6.0, 10.0) == (-7.5, 50.0)
-    lo, hi = canvas.kept_limits((math.inf, -math.inf), 0.0, 0.0)  # a flat zero curve
+    assert axis_limits.kept_limits((-5.0, 50.0), -1.0, 49.0) == (-5.0, 50.0)
+    assert axis_limits.kept_limits((-5.0, 50.0), -1.0, 52.0) == (-5.0, 75.0)  # 52 + 5 % of 53: up to 75
+    assert axis_limits.kept_limits((-5.0, 50.0), -6.0, 10.0) == (-7.5, 50.0)
+    lo, hi = axis_limits.kept_limits((math.inf, -math.inf), 0.0, 0.0)  # a flat zero curve
     assert lo < 0.0 < hi
 
 
@@ -333,6 +334,58 @@ def test_a_figure_with_moving_artists_is_not_kept_alive_by_them():
     assert gone() is None
 
 
+def _grid(ylim, layout=None):
+    """Two axes on a fixed grid (or a layout engine), a moving curve in each; the second at ``ylim``."""
+    fig = Figure(figsize=(6, 2.5), layout=layout)
+    kw = {} if layout else {"gridspec_kw": axis_limits.fixed_grid(fig, 1, 2, (0.7, 0.2, 0.5, 0.3), (0.9, 0.0))}
+    axes = fig.subplots(1, 2, **kw)
+    lines = [ax.plot([0, 1], [0, 1])[0] for ax in axes]
+    for ax in axes:
+        ax.set(title="t", xlabel="x", ylabel="y")
+    axes[1].set_ylim(*ylim)
+    set_moving(fig, lines)
+    return fig
+
+
+@pytest.mark.parametrize("layout, title, alone", [(None, "t", True), ("constrained", "t", False),
+                                                   (None, "a title that runs over the next axes " * 2, False)])
+def test_an_axes_whose_limits_widen_is_redrawn_alone_where_nothing_else_can_move(layout, title, alone,
+                                                                                  monkeypatch):
+    """Alone or whole, the image is a fresh drawing's; alone only on a fixed grid, where no box reaches another."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    fig = _grid((0, 2), layout=layout)
+    fig.axes[0].set_title(title)
+    figure_png(fig)
+    whole = []
+    draw = FigureCanvasAgg.draw
+    monkeypatch.setattr(FigureCanvasAgg, "draw", lambda c: (whole.append(1), draw(c))[1])
+    fig.axes[1].get_lines()[0].set_ydata([0, 5])
+    fig.axes[1].set_ylim(0, 7.5)
+    shown = figure_png(fig)
+    assert (whole == []) == alone
+    fresh = _grid((0, 7.5), layout=layout)
+    fresh.axes[0].set_title(title)
+    fresh.axes[1].get_lines()[0].set_ydata([0, 5])
+    assert shown == figure_png(fresh)
+
+
+def test_a_change_beside_the_axes_draws_the_figure_whole(monkeypatch):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    fig = _grid((0, 2))
+    figure_png(fig)
+    whole = []
+    draw = FigureCanvasAgg.draw
+    monkeypatch.setattr(FigureCanvasAgg, "draw", lambda c: (whole.append(1), draw(c))[1])
+    fig.axes[1].set_ylim(0, 7.5)
+    fig.suptitle("new")   # not an axes: the partial drawing does not apply
+    shown = figure_png(fig)
+    fresh = _grid((0, 7.5))
+    fresh.suptitle("new")
+    assert whole == [1] and shown == figure_png(fresh)
+
+
 def test_a_change_outside_the_moving_artists_draws_the_figure_whole():
     fig = Figure(figsize=(3, 2))
     ax = fig.subplots()
@@ -438,7 +491,7 @@ def test_control_panel_moves_its_curves_and_shows_what_a_new_figure_would(contro
               "torque": [ax.get_ylim() for ax in axes[1]]}
     for ax, row in zip(fig.axes, [*panel.result.error_mrad.T, *panel.result.torque_Nm.T], strict=True):
         lo, hi = ax.get_ylim()
-        assert lo < row.min() and row.max() < hi and lo == canvas.round_limit(lo, up=False)  # round, around the curve
+        assert lo < row.min() and row.max() < hi and lo == axis_limits.round_limit(lo, up=False)  # round, around it
     panel.controls[control].value = value
     assert panel.figures[0] is fig and panel.result.error is None
     fresh = render_control(panel.result, limits=limits)[1][0]

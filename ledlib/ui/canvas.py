@@ -6,7 +6,9 @@ titles, the layout that places them) does not change; only some lines, bands and
 pixels, and later draws only the moving artists over a copy of them — matplotlib's blitting,
 done on the Agg canvas. The kept pixels are used only while nothing else in the figure has
 changed: any change to an artist that is not moving (a new axis limit, a title) marks the
-figure stale, and the next PNG is drawn whole (and its background kept anew).
+figure stale, and the next PNG is drawn whole (and its background kept anew) — or, on a figure
+whose axes cannot move (no layout engine: :func:`ledlib.ui.limits.fixed_grid`), only the axes
+that changed, each over its own wiped box, when those boxes reach nothing else.
 
 Text is most of what a redraw over the kept background costs (a legend's layout and glyphs
 took ~20 ms each on the slow test machine, a curve ~1 ms). So a moving text or legend that
@@ -26,6 +28,8 @@ import weakref
 _MOVING = weakref.WeakKeyDictionary()
 _BACKGROUND = weakref.WeakKeyDictionary()
 _STAMPS = weakref.WeakKeyDictionary()
+#: Figure → {its axes, legends and texts: the box each drew, in pixels}, for redrawing an axes alone.
+_BOXES = weakref.WeakKeyDictionary()
 
 
 def set_moving(fig, artists):
@@ -63,6 +67,7 @@ def set_moving(fig, artists):
     _MOVING[fig] = [weakref.ref(artist) for artist in sorted(artists, key=lambda artist: artist.get_zorder())]
     _BACKGROUND.pop(fig, None)
     _STAMPS.pop(fig, None)
+    _BOXES.pop(fig, None)
 
 
 def figure_png(fig, dpi=100):
@@ -106,16 +111,24 @@ def figure_png(fig, dpi=100):
         moving = [artist for artist in (ref() for ref in _MOVING.get(fig, ())) if artist is not None]
         size = (canvas.get_width_height(physical=True), dpi)
         background = _BACKGROUND.get(fig)
-        if moving and background is not None and background[0] == size and not fig.stale:
+        kept_background = moving and background is not None and background[0] == size
+        if kept_background and not fig.stale:
             canvas.restore_region(background[1])
+        elif kept_background and (regions := _axes_alone(fig, canvas.get_renderer())):
+            canvas.restore_region(background[1])
+            _redraw_axes(canvas, fig, regions)
+            _BACKGROUND[fig] = (size, canvas.copy_from_bbox(fig.bbox))
         else:
             _from_the_grid(fig)
             canvas.draw()  # everything but the moving artists; the layout engine runs here
             if moving:
                 _BACKGROUND[fig] = (size, canvas.copy_from_bbox(fig.bbox))
                 _STAMPS[fig] = weakref.WeakKeyDictionary()
+                _BOXES[fig] = _boxes(fig, canvas.get_renderer())
         _draw_moving(canvas, moving, _STAMPS.get(fig))
         fig.stale = False  # all drawn (a legend's draw marks its axes stale, as Figure.draw's own pass does)
+        for ax in fig.axes:
+            ax.stale = False
         image = Image.frombuffer("RGBA", size[0], canvas.buffer_rgba())
         buffer = io.BytesIO()
         image.save(buffer, format="png", compress_level=1, dpi=(dpi, dpi))
@@ -124,7 +137,75 @@ def figure_png(fig, dpi=100):
             fig.dpi = kept
             _BACKGROUND.pop(fig, None)
             _STAMPS.pop(fig, None)
+            _BOXES.pop(fig, None)
     return buffer.getvalue()
+
+
+def _boxes(fig, renderer):
+    """Where each visible part of a figure (its axes with their labels, its legends and texts) draws, in pixels."""
+    from matplotlib.axes import Axes
+    return weakref.WeakKeyDictionary(   # its parts hold the figure: weakly kept, they cannot keep it alive
+        {child: (child.get_tightbbox(renderer) if isinstance(child, Axes) else child.get_window_extent(renderer))
+         for child in fig.get_children() if child is not fig.patch and child.get_visible()})
+
+
+def _axes_alone(fig, renderer):
+    """The stale axes of a figure and the pixels each may redraw alone, or None: draw the figure whole.
+
+    An axes whose limits (or anything else of its own) changed can be redrawn by itself, over
+    the kept background with its box wiped to the figure's colour, when the figure has no layout
+    engine (its axes stay where they are: the layout cannot depend on the new tick labels), when
+    nothing but axes changed, and when the box the axes drew, and the one it will draw, reach
+    nothing else of the figure. Those pixels are then the ones a whole drawing gives.
+    """
+    from matplotlib.axes import Axes
+    boxes = _BOXES.get(fig)
+    engine = fig.get_layout_engine()
+    if boxes is None or (engine is not None and type(engine).__name__ != "PlaceHolderLayoutEngine"):
+        return None
+    stale = [child for child in fig.get_children() if child.stale]
+    if not stale or fig.patch.stale or not all(isinstance(child, Axes) and child in boxes for child in stale):
+        return None
+    if fig.patch.get_alpha() not in (None, 1.0) or fig.patch.get_linewidth():
+        return None   # a wiped box is the patch's opaque face only where the patch has no edge
+    regions = {}
+    for ax in stale:
+        new = ax.get_tightbbox(renderer)
+        regions[ax] = (new, _pixels(boxes[ax], new, fig))
+    for ax, (_, region) in regions.items():
+        others = [box for child, box in boxes.items() if child is not ax and child not in regions]
+        others += [other for child, (_, other) in regions.items() if child is not ax]
+        if any(region.overlaps(box) for box in others):
+            return None
+    return regions
+
+
+def _pixels(old, new, fig):
+    """The whole pixels covering two boxes and 2 px around them, inside the figure."""
+    from matplotlib.transforms import Bbox
+    box = Bbox.union([old, new]).padded(2)
+    width, height = fig.bbox.width, fig.bbox.height
+    return Bbox([[max(0.0, math.floor(box.x0)), max(0.0, math.floor(box.y0))],
+                 [min(width, math.ceil(box.x1)), min(height, math.ceil(box.y1))]])
+
+
+def _redraw_axes(canvas, fig, regions):
+    """Wipe each region to the figure's face colour and draw its axes there (their moving artists excepted)."""
+    import numpy as np
+    from matplotlib.colors import to_rgba
+    pixels = np.asarray(canvas.buffer_rgba())
+    face = np.round(255 * np.array(to_rgba(fig.patch.get_facecolor()))).astype(np.uint8)
+    height = pixels.shape[0]
+    renderer = canvas.get_renderer()
+    stamps = _STAMPS.get(fig)
+    for ax, (new, region) in regions.items():
+        x0, y0, x1, y1 = (int(v) for v in region.extents)
+        pixels[height - y1:height - y0, x0:x1] = face
+        ax.draw(renderer)
+        _BOXES[fig][ax] = new
+        for artist, (_, box, _) in list((stamps or {}).items()):
+            if box.overlaps(region):   # its kept pixels hold the old background
+                stamps.pop(artist, None)
 
 
 def _draw_moving(canvas, moving, stamps):
@@ -257,72 +338,3 @@ def figures_png(figures, dpi=100):
         sheet.save(buffer, format="png")
         images = [buffer.getvalue()]
     return base64.b64encode(images[0]).decode("ascii")
-
-
-#: The round values an axis widens to, per decade: 1, 1.5, 2, 3, 5, 7.5 times a power of ten.
-ROUND_VALUES = (1.0, 1.5, 2.0, 3.0, 5.0, 7.5, 10.0)
-
-
-def round_limit(value, up):
-    """The next round value (:data:`ROUND_VALUES` times a power of ten) at or past ``value``.
-
-    Parameters
-    ----------
-    value : float
-    up : bool
-        Round towards +∞ if True, else towards −∞.
-
-    Returns
-    -------
-    float
-
-    Examples
-    --------
-    >>> round_limit(38.2, up=True), round_limit(38.2, up=False), round_limit(-3.2, up=False)
-    (50.0, 30.0, -5.0)
-    """
-    if value == 0:
-        return 0.0
-    if value < 0:
-        return -round_limit(-value, not up)
-    decade = 10.0 ** math.floor(math.log10(value))
-    rounded = [mantissa * decade for mantissa in ROUND_VALUES]
-    return min(r for r in rounded if r >= value) if up else max(r for r in rounded if r <= value)
-
-
-def kept_limits(kept, low, high, margin=0.05):
-    """Axis limits ``kept``, a side moved only where the data leave it.
-
-    The side moves past the data by ``margin`` of their range, out to a round value
-    (:func:`round_limit`), so a slider moved on step by step widens the axis seldom (each
-    widening is a whole redraw, :func:`figure_png`), and the same data always give the same
-    limits. ``kept = (inf, -inf)`` keeps nothing: round limits around the data.
-
-    Parameters
-    ----------
-    kept : tuple of (float, float)
-        The limits to keep, in the data's unit.
-    low, high : float
-        The data's smallest and largest value.
-    margin : float
-        Fraction of the data's range added past each end before rounding; 0 for an axis whose
-        ends are the data's own (a time axis from the start to the end of a cycle).
-
-    Returns
-    -------
-    tuple of (float, float)
-
-    Examples
-    --------
-    >>> kept_limits((-5.0, 50.0), -1.0, 49.0), kept_limits((-5.0, 50.0), -1.0, 52.0)
-    ((-5.0, 50.0), (-5.0, 75.0))
-    >>> kept_limits((math.inf, -math.inf), -3.2, 39.9)   # 5 % of the range past each end
-    (-7.5, 50.0)
-    >>> kept_limits((math.inf, -math.inf), 0.0, 7.5, margin=0)   # a cycle's time: from its start to its end
-    (0.0, 7.5)
-    """
-    lo, hi = kept
-    span = (high - low) or abs(high) or 20.0  # a flat curve still gets an axis of some height
-    pad = margin * span or (0.0 if high > low else 0.05 * span)
-    return (lo if lo <= low else round_limit(low - pad, up=False),
-            hi if high <= hi else round_limit(high + pad, up=True))

@@ -23,7 +23,8 @@ from ..errors import LedlibError
 from ..paper.arm import paper_arm, paper_arm_parameters
 from ..viz.series import plot_joint_series
 from ..workcell.cell import CASES
-from .canvas import kept_limits, set_moving
+from .canvas import set_moving
+from .limits import kept_limits
 from .panel import Panel, slider
 
 

@@ -28,7 +28,8 @@ from ..errors import LedlibError
 from ..model.robot_file import load_robot
 from ..validate import real_number
 from ..viz.series import plot_joint_series
-from .canvas import kept_limits, set_moving
+from .canvas import set_moving
+from .limits import fixed_grid, kept_limits
 from .panel import Panel, _title_at_top, slider
 
 
@@ -148,7 +149,7 @@ def render_control(response, limits=None):
     limits : dict, optional
         ``{"x": (s, s), "error": [(mrad, mrad)] * n, "torque": [(N·m, N·m)] * n}``: the limits
         to keep (the default figure's), widened only where a curve leaves them
-        (:func:`ledlib.ui.canvas.kept_limits`); autoscaled if None.
+        (:func:`ledlib.ui.limits.kept_limits`); autoscaled if None.
 
     Returns
     -------
@@ -186,8 +187,8 @@ def draw_control(response):
     >>> len(fig.axes), sorted(lines)[:2]
     (8, [('error', 1), ('error', 2)])
     """
-    fig = Figure(figsize=(13, 5), layout="constrained")
-    axes = fig.subplots(2, 4, sharex=True)
+    fig = Figure(figsize=(13, 5))   # a fixed grid: an axes whose limits widen is redrawn alone
+    axes = fig.subplots(2, 4, sharex=True, gridspec_kw=fixed_grid(fig, 2, 4, LEGEND_MARGINS_IN, (0.85, 0.45)))
     errors = plot_joint_series(axes[0], response.t, {"error q_ref − q": response.error_mrad}, "error (mrad)")
     torques = plot_joint_series(axes[1], response.t, {"joint torque N η τ_m": response.torque_Nm}, "torque (N·m)",
                                 titles=[""] * len(axes[1]))
@@ -200,20 +201,24 @@ def draw_control(response):
                                                                       for ax in axes[:, 0])
     for ax in axes[:, 0]:
         ax.get_legend().remove()  # one legend beside the axes, where no curve can run under it
-    fig.legend(error_handles + torque_handles, error_labels + torque_labels, loc="outside right upper", fontsize=8)
+    right = 1 - LEGEND_MARGINS_IN[1] / fig.get_figwidth()
+    fig.legend(error_handles + torque_handles, error_labels + torque_labels, loc="upper left", fontsize=8,
+               bbox_to_anchor=(right + 0.01, 1 - LEGEND_MARGINS_IN[3] / fig.get_figheight()))
     lines = {("error", j): line for (_, j), line in errors.items()} | {("torque", j): line for (_, j), line in
                                                                         torques.items()}
     set_moving(fig, lines.values())
     return fig, lines
 
 
+#: The figure's margins around its grid of axes, inches (left, right, bottom, top): the legend is in the right one.
+LEGEND_MARGINS_IN = (0.8, 2.0, 0.55, 0.35)
 #: The error axes reach at least ±this, mrad: a joint tracked to rounding (1e-6 mrad) draws a flat line,
 #: not its integration noise magnified to fill the axes (and redrawn whole at every change of it).
 ERROR_FLOOR_MRAD = 0.01
 
 
 def _keep_limits(fig, response, limits):
-    """Each axis at its kept limits (:func:`ledlib.ui.canvas.kept_limits`); one already there is left alone."""
+    """Each axis at its kept limits (:func:`ledlib.ui.limits.kept_limits`); one already there is left alone."""
     if limits is None:
         return
     axes = np.reshape(fig.axes, (2, -1))

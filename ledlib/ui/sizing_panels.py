@@ -31,7 +31,8 @@ from ..sizing.structure_file import load_structure
 from ..sizing.trajectory import trajectory_from_case
 from ..viz.sizing import plot_gear_load, plot_margins, plot_mass_history, plot_operating_points
 from ..viz.sizing_in_place import gear_load_extent, operating_points_extent, update_gear_load, update_operating_points
-from .canvas import kept_limits, set_moving
+from .canvas import set_moving
+from .limits import kept_limits
 from .panel import Panel, slider
 
 
@@ -214,7 +215,7 @@ def _moving_figures(result):
 
 
 def _keep_limits(drawn, result, limits):
-    """Each axes at its kept limits (:func:`ledlib.ui.canvas.kept_limits`); one already there is left alone."""
+    """Each axes at its kept limits (:func:`ledlib.ui.limits.kept_limits`); one already there is left alone."""
     for (fig, _), (*_, extent, _, margins), kept_axes in zip(drawn, _KINDS, limits, strict=True):
         for ax, series, sel, kept in zip(fig.axes, result.series, result.selections, kept_axes, strict=True):
             for axis, side, (low, high), margin in zip("xy", kept, extent(series, sel), margins, strict=True):

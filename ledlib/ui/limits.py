@@ -1,0 +1,117 @@
+"""Where a panel's axes sit and how far they reach, so that a redraw changes as little as it can.
+
+:func:`fixed_grid` places a grid of axes by margins in inches, a layout no tick label can move
+(an axes whose limits change is then redrawn alone, :func:`ledlib.ui.canvas.figure_png`);
+:func:`kept_limits` keeps an axis's limits across redraws, widening a side only where the data
+leave it, out to a round value (:func:`round_limit`).
+"""
+
+import math
+
+
+def fixed_grid(fig, rows, columns, margins_in, gaps_in):
+    """``gridspec_kw`` that place a grid of axes by margins and gaps in inches: a layout no data can move.
+
+    A figure laid out so (no layout engine) keeps its axes where they are whatever their tick
+    labels: an axes whose limits changed is redrawn alone (:func:`ledlib.ui.canvas.figure_png`),
+    and the same figure always looks the same. The margins and gaps must hold the widest labels
+    expected (where a label reaches another axes, the figure is drawn whole).
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    rows, columns : int
+    margins_in : tuple of (left, right, bottom, top)
+        Inches between the grid and the figure's edges.
+    gaps_in : tuple of (between columns, between rows)
+        Inches.
+
+    Returns
+    -------
+    dict
+        For ``fig.subplots(rows, columns, gridspec_kw=...)``.
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> fig = Figure(figsize=(10, 4))
+    >>> kw = fixed_grid(fig, 1, 2, (1.0, 1.0, 0.5, 0.5), (1.0, 0.0))
+    >>> kw["left"], kw["right"], kw["wspace"]   # axes 3.5 in wide, 1 in apart
+    (0.1, 0.9, 0.2857142857142857)
+    """
+    width, height = (float(size) for size in fig.get_size_inches())
+    left, right, bottom, top = margins_in
+    across, down = gaps_in
+    axes_width = (width - left - right - (columns - 1) * across) / columns
+    axes_height = (height - bottom - top - (rows - 1) * down) / rows
+    return {"left": left / width, "right": 1 - right / width, "bottom": bottom / height, "top": 1 - top / height,
+            "wspace": across / axes_width, "hspace": down / axes_height}
+
+
+#: The round values an axis widens to, per decade: 1, 1.5, 2, 3, 5, 7.5 times a power of ten.
+ROUND_VALUES = (1.0, 1.5, 2.0, 3.0, 5.0, 7.5, 10.0)
+
+
+def round_limit(value, up):
+    """The next round value (:data:`ROUND_VALUES` times a power of ten) at or past ``value``.
+
+    Parameters
+    ----------
+    value : float
+    up : bool
+        Round towards +∞ if True, else towards −∞.
+
+    Returns
+    -------
+    float
+
+    Examples
+    --------
+    >>> round_limit(38.2, up=True), round_limit(38.2, up=False), round_limit(-3.2, up=False)
+    (50.0, 30.0, -5.0)
+    """
+    if value == 0:
+        return 0.0
+    if value < 0:
+        return -round_limit(-value, not up)
+    decade = 10.0 ** math.floor(math.log10(value))
+    rounded = [mantissa * decade for mantissa in ROUND_VALUES]
+    return min(r for r in rounded if r >= value) if up else max(r for r in rounded if r <= value)
+
+
+def kept_limits(kept, low, high, margin=0.05):
+    """Axis limits ``kept``, a side moved only where the data leave it.
+
+    The side moves past the data by ``margin`` of their range, out to a round value
+    (:func:`round_limit`), so a slider moved on step by step widens the axis seldom (each
+    widening redraws the axes, :func:`ledlib.ui.canvas.figure_png`), and the same data always give the same
+    limits. ``kept = (inf, -inf)`` keeps nothing: round limits around the data.
+
+    Parameters
+    ----------
+    kept : tuple of (float, float)
+        The limits to keep, in the data's unit.
+    low, high : float
+        The data's smallest and largest value.
+    margin : float
+        Fraction of the data's range added past each end before rounding; 0 for an axis whose
+        ends are the data's own (a time axis from the start to the end of a cycle).
+
+    Returns
+    -------
+    tuple of (float, float)
+
+    Examples
+    --------
+    >>> kept_limits((-5.0, 50.0), -1.0, 49.0), kept_limits((-5.0, 50.0), -1.0, 52.0)
+    ((-5.0, 50.0), (-5.0, 75.0))
+    >>> kept_limits((math.inf, -math.inf), -3.2, 39.9)   # 5 % of the range past each end
+    (-7.5, 50.0)
+    >>> kept_limits((math.inf, -math.inf), 0.0, 7.5, margin=0)   # a cycle's time: from its start to its end
+    (0.0, 7.5)
+    """
+    lo, hi = kept
+    span = (high - low) or abs(high) or 20.0  # a flat curve still gets an axis of some height
+    pad = margin * span or (0.0 if high > low else 0.05 * span)
+    return (lo if lo <= low else round_limit(low - pad, up=False),
+            hi if high <= hi else round_limit(high + pad, up=True))
