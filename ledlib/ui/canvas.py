@@ -112,13 +112,11 @@ def figure_png(fig, dpi=100):
         size = (canvas.get_width_height(physical=True), dpi)
         background = _BACKGROUND.get(fig)
         kept_background = moving and background is not None and background[0] == size
-        if kept_background and not fig.stale:
+        if kept_background:
             canvas.restore_region(background[1])
-        elif kept_background and (regions := _axes_alone(fig, canvas.get_renderer())):
-            canvas.restore_region(background[1])
-            _redraw_axes(canvas, fig, regions)
+        if kept_background and fig.stale and _redraw_axes_alone(canvas, fig):
             _BACKGROUND[fig] = (size, canvas.copy_from_bbox(fig.bbox))
-        else:
+        elif not kept_background or fig.stale:
             _from_the_grid(fig)
             canvas.draw()  # everything but the moving artists; the layout engine runs here
             if moving:
@@ -149,35 +147,50 @@ def _boxes(fig, renderer):
          for child in fig.get_children() if child is not fig.patch and child.get_visible()})
 
 
-def _axes_alone(fig, renderer):
-    """The stale axes of a figure and the pixels each may redraw alone, or None: draw the figure whole.
+def _redraw_axes_alone(canvas, fig):
+    """Over the restored background, redraw only the axes of a figure that changed; False: draw it whole.
 
-    An axes whose limits (or anything else of its own) changed can be redrawn by itself, over
-    the kept background with its box wiped to the figure's colour, when the figure has no layout
-    engine (its axes stay where they are: the layout cannot depend on the new tick labels), when
-    nothing but axes changed, and when the box the axes drew, and the one it will draw, reach
-    nothing else of the figure. Those pixels are then the ones a whole drawing gives.
+    An axes whose limits (or anything else of its own) changed is redrawn by itself, its old box
+    wiped to the figure's colour, when the figure has no layout engine (its axes stay where they
+    are: no new tick label can move them), when nothing but axes changed, and when the boxes it
+    drew before and draws now reach nothing else of the figure (checked after the drawing; where
+    they do, the caller draws the figure whole over it). Those pixels are the ones a whole
+    drawing gives.
     """
+    import numpy as np
     from matplotlib.axes import Axes
+    from matplotlib.colors import to_rgba
     boxes = _BOXES.get(fig)
     engine = fig.get_layout_engine()
     if boxes is None or (engine is not None and type(engine).__name__ != "PlaceHolderLayoutEngine"):
-        return None
+        return False
     stale = [child for child in fig.get_children() if child.stale]
-    if not stale or fig.patch.stale or not all(isinstance(child, Axes) and child in boxes for child in stale):
-        return None
+    if not stale or not all(isinstance(child, Axes) and child in boxes for child in stale):
+        return False
     if fig.patch.get_alpha() not in (None, 1.0) or fig.patch.get_linewidth():
-        return None   # a wiped box is the patch's opaque face only where the patch has no edge
+        return False   # a wiped box is the patch's opaque face only where the patch has no edge
+    pixels = np.asarray(canvas.buffer_rgba())
+    face = np.round(255 * np.array(to_rgba(fig.patch.get_facecolor()))).astype(np.uint8)
+    renderer = canvas.get_renderer()
     regions = {}
     for ax in stale:
+        x0, y0, x1, y1 = (int(v) for v in _pixels(boxes[ax], boxes[ax], fig).extents)
+        pixels[pixels.shape[0] - y1:pixels.shape[0] - y0, x0:x1] = face
+        ax.draw(renderer)
         new = ax.get_tightbbox(renderer)
         regions[ax] = (new, _pixels(boxes[ax], new, fig))
     for ax, (_, region) in regions.items():
-        others = [box for child, box in boxes.items() if child is not ax and child not in regions]
+        others = [box for child, box in boxes.items() if child not in regions]
         others += [other for child, (_, other) in regions.items() if child is not ax]
         if any(region.overlaps(box) for box in others):
-            return None
-    return regions
+            return False
+    stamps = _STAMPS.get(fig) or {}
+    for ax, (new, region) in regions.items():
+        boxes[ax] = new
+        for artist, (_, box, _) in list(stamps.items()):
+            if box.overlaps(region):   # its kept pixels hold the old background
+                stamps.pop(artist, None)
+    return True
 
 
 def _pixels(old, new, fig):
@@ -187,25 +200,6 @@ def _pixels(old, new, fig):
     width, height = fig.bbox.width, fig.bbox.height
     return Bbox([[max(0.0, math.floor(box.x0)), max(0.0, math.floor(box.y0))],
                  [min(width, math.ceil(box.x1)), min(height, math.ceil(box.y1))]])
-
-
-def _redraw_axes(canvas, fig, regions):
-    """Wipe each region to the figure's face colour and draw its axes there (their moving artists excepted)."""
-    import numpy as np
-    from matplotlib.colors import to_rgba
-    pixels = np.asarray(canvas.buffer_rgba())
-    face = np.round(255 * np.array(to_rgba(fig.patch.get_facecolor()))).astype(np.uint8)
-    height = pixels.shape[0]
-    renderer = canvas.get_renderer()
-    stamps = _STAMPS.get(fig)
-    for ax, (new, region) in regions.items():
-        x0, y0, x1, y1 = (int(v) for v in region.extents)
-        pixels[height - y1:height - y0, x0:x1] = face
-        ax.draw(renderer)
-        _BOXES[fig][ax] = new
-        for artist, (_, box, _) in list((stamps or {}).items()):
-            if box.overlaps(region):   # its kept pixels hold the old background
-                stamps.pop(artist, None)
 
 
 def _draw_moving(canvas, moving, stamps):

@@ -188,7 +188,7 @@ def draw_control(response):
     (8, [('error', 1), ('error', 2)])
     """
     fig = Figure(figsize=(13, 5))   # a fixed grid: an axes whose limits widen is redrawn alone
-    axes = fig.subplots(2, 4, sharex=True, gridspec_kw=fixed_grid(fig, 2, 4, LEGEND_MARGINS_IN, (0.85, 0.45)))
+    axes = fig.subplots(2, 4, sharex=True, gridspec_kw=fixed_grid(fig, 2, 4, LEGEND_MARGINS_IN, (0.85, 0.3)))
     errors = plot_joint_series(axes[0], response.t, {"error q_ref − q": response.error_mrad}, "error (mrad)")
     torques = plot_joint_series(axes[1], response.t, {"joint torque N η τ_m": response.torque_Nm}, "torque (N·m)",
                                 titles=[""] * len(axes[1]))
@@ -197,6 +197,7 @@ def draw_control(response):
         ax.axhline(-limit, color="r", lw=0.8, ls="--")
     for ax in axes[0]:
         _title_at_top(ax)
+        ax.set_xlabel("")   # the shared time axis is labelled once, under the torques
     (error_handles, error_labels), (torque_handles, torque_labels) = (ax.get_legend_handles_labels()
                                                                       for ax in axes[:, 0])
     for ax in axes[:, 0]:
