@@ -122,7 +122,8 @@ def figure_png(fig, dpi=100):
             if moving:
                 _BACKGROUND[fig] = (size, canvas.copy_from_bbox(fig.bbox))
                 _STAMPS[fig] = weakref.WeakKeyDictionary()
-                _BOXES[fig] = _boxes(fig, canvas.get_renderer())
+                if _fixed(fig):   # its axes can be redrawn alone: where each draws
+                    _BOXES[fig] = _boxes(fig, canvas.get_renderer())
         _draw_moving(canvas, moving, _STAMPS.get(fig))
         fig.stale = False  # all drawn (a legend's draw marks its axes stale, as Figure.draw's own pass does)
         for ax in fig.axes:
@@ -161,8 +162,7 @@ def _redraw_axes_alone(canvas, fig):
     from matplotlib.axes import Axes
     from matplotlib.colors import to_rgba
     boxes = _BOXES.get(fig)
-    engine = fig.get_layout_engine()
-    if boxes is None or (engine is not None and type(engine).__name__ != "PlaceHolderLayoutEngine"):
+    if boxes is None or not _fixed(fig):
         return False
     stale = [child for child in fig.get_children() if child.stale]
     if not stale or not all(isinstance(child, Axes) and child in boxes for child in stale):
@@ -191,6 +191,12 @@ def _redraw_axes_alone(canvas, fig):
             if box.overlaps(region):   # its kept pixels hold the old background
                 stamps.pop(artist, None)
     return True
+
+
+def _fixed(fig):
+    """True if no layout engine moves the figure's axes when it is drawn."""
+    from matplotlib.layout_engine import PlaceHolderLayoutEngine
+    return fig.get_layout_engine() is None or isinstance(fig.get_layout_engine(), PlaceHolderLayoutEngine)
 
 
 def _pixels(old, new, fig):
@@ -287,8 +293,7 @@ def _from_the_grid(fig):
     a new one and may end a fraction of a pixel apart; from the grid, the same figure always
     looks the same.
     """
-    from matplotlib.layout_engine import PlaceHolderLayoutEngine
-    if fig.get_layout_engine() is None or isinstance(fig.get_layout_engine(), PlaceHolderLayoutEngine):
+    if _fixed(fig):
         return  # the axes stay where they are
     for ax in fig.axes:
         spec = ax.get_subplotspec()
