@@ -518,6 +518,32 @@ def test_sizing_panel_moves_its_figures_and_shows_what_new_ones_would(control, v
         assert figure_png(fig) == figure_png(new)
 
 
+def test_sizing_panel_legends_name_the_lines_and_a_widened_axes_is_redrawn_alone(monkeypatch):
+    """The live legends hold no numbers (the report's do), so a change redraws none; a widening, no figure whole."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    from ledlib.ui import sizing_panels
+
+    panel = sizing_panels.sizing_panel()
+    legends = [[[t.get_text() for t in ax.get_legend().get_texts()] for ax in fig.axes] for fig in panel.figures]
+    assert not any("N·m" in text for fig in legends for ax in fig for text in ax)
+    for fig in panel.figures:
+        figure_png(fig)
+    whole = []
+    draw = FigureCanvasAgg.draw
+    monkeypatch.setattr(FigureCanvasAgg, "draw", lambda c: (whole.append(1), draw(c))[1])
+    limits = [[ax.get_ylim() for ax in fig.axes] for fig in panel.figures]
+    panel.controls["payload_kg"].value = 3.0
+    assert [[ax.get_ylim() for ax in fig.axes] for fig in panel.figures] != limits  # some axes widened ...
+    for fig in panel.figures:
+        figure_png(fig)
+    assert whole == []  # ... and were redrawn alone
+    assert [[[t.get_text() for t in ax.get_legend().get_texts()] for ax in fig.axes]
+            for fig in panel.figures] == legends
+    report = sizing_panels.report_figures(panel.result.result)
+    assert any("N·m" in t.get_text() for _, fig in report[:2] for ax in fig.axes for t in ax.get_legend().get_texts())
+
+
 def test_sizing_panel_through_a_design_nothing_can_drive_and_back():
     """Hostile: no pair for joint 2 (5 kg, safety 3, fast moves), then the defaults again, as a new panel shows them."""
     from ledlib.ui import sizing_panels

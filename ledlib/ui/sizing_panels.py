@@ -32,7 +32,7 @@ from ..sizing.trajectory import trajectory_from_case
 from ..viz.sizing import plot_gear_load, plot_margins, plot_mass_history, plot_operating_points
 from ..viz.sizing_in_place import gear_load_extent, operating_points_extent, update_gear_load, update_operating_points
 from .canvas import set_moving
-from .limits import kept_limits
+from .limits import fixed_grid, kept_limits
 from .panel import Panel, slider
 
 
@@ -189,34 +189,42 @@ def report_figures(result):
 
 
 #: The panel's figures, per joint: what each draws, how it moves to another sizing, how far it reaches,
-#: its height (inches) and the margins of its x and y limits (the gear load's x is a cycle's time).
-_KINDS = ((plot_operating_points, update_operating_points, operating_points_extent, 4.0, (0.05, 0.05)),
-          (plot_gear_load, update_gear_load, gear_load_extent, 4.0, (0.0, 0.05)))
+#: its height (inches), the margins of its x and y limits (the gear load's x is a cycle's time), and the
+#: live panel's fixed grid around its axes, inches (left, right, bottom, top: its legend below, its title above).
+_KINDS = ((plot_operating_points, update_operating_points, operating_points_extent, 4.0, (0.05, 0.05),
+           (0.75, 0.4, 1.15, 0.55)),
+          (plot_gear_load, update_gear_load, gear_load_extent, 4.0, (0.0, 0.05), (0.75, 0.4, 1.3, 0.35)))
+#: Inches between the live panel's axes: their y labels, and legends a little wider than the axes.
+_GAP_IN = 0.85
 
 
-def _joint_figures(result):
-    """The operating-points and gear-load figures, one axes per joint: [(figure, artists per axes)] * 2."""
+def _joint_figures(result, live=False):
+    """The operating-points and gear-load figures, one axes per joint: [(figure, artists per axes)] * 2.
+
+    ``live``: the panel's, whose legends only name the lines (the numbers are in the report's) and
+    whose axes sit on a fixed grid, so a change redraws no legend and a widened axes alone.
+    """
     n = len(result.selections)
     drawn = []
-    for plot, _, _, height, _ in _KINDS:
-        fig = Figure(figsize=(3.4 * n, height), layout="constrained")
-        drawn.append((fig, [plot(ax, series, sel) for ax, series, sel
-                            in zip(fig.subplots(1, n), result.series, result.selections, strict=True)]))
+    for plot, _, _, height, _, margins_in in _KINDS:
+        fig = Figure(figsize=(3.4 * n, height), layout=None if live else "constrained")
+        grid = {"gridspec_kw": fixed_grid(fig, 1, n, margins_in, (_GAP_IN, 0.0))} if live else {}
+        drawn.append((fig, [plot(ax, series, sel, numbers=not live) for ax, series, sel
+                            in zip(fig.subplots(1, n, **grid), result.series, result.selections, strict=True)]))
     return drawn
 
 
 def _moving_figures(result):
-    """:func:`_joint_figures` with what follows the sliders (curves, lines, titles, legends) marked to move."""
-    drawn = _joint_figures(result)
+    """The live :func:`_joint_figures` with what follows the sliders (curves, lines, titles) marked to move."""
+    drawn = _joint_figures(result, live=True)
     for fig, parts in drawn:
-        set_moving(fig, [*(a for artists in parts for a in artists), *(ax.title for ax in fig.axes),
-                         *(ax.get_legend() for ax in fig.axes if ax.get_legend())])
+        set_moving(fig, [*(a for artists in parts for a in artists), *(ax.title for ax in fig.axes)])
     return drawn
 
 
 def _keep_limits(drawn, result, limits):
     """Each axes at its kept limits (:func:`ledlib.ui.limits.kept_limits`); one already there is left alone."""
-    for (fig, _), (*_, extent, _, margins), kept_axes in zip(drawn, _KINDS, limits, strict=True):
+    for (fig, _), (_, _, extent, _, margins, _), kept_axes in zip(drawn, _KINDS, limits, strict=True):
         for ax, series, sel, kept in zip(fig.axes, result.series, result.selections, kept_axes, strict=True):
             for axis, side, (low, high), margin in zip("xy", kept, extent(series, sel), margins, strict=True):
                 new = kept_limits(side, low, high, margin)
@@ -226,7 +234,7 @@ def _keep_limits(drawn, result, limits):
 
 def _update(drawn, result):
     """Move the panel's figures to another sizing in place; False (a new drawing is needed) if a part differs."""
-    return all(update(ax, artists, series, sel)
+    return all(update(ax, artists, series, sel, numbers=False)
                for (fig, parts), (_, update, *_) in zip(drawn, _KINDS, strict=True)
                for ax, artists, series, sel in zip(fig.axes, parts, result.series, result.selections, strict=True))
 

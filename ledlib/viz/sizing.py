@@ -16,7 +16,7 @@ def _checks(selection):
     return {c.key: c for c in selection.checks}
 
 
-def plot_operating_points(ax, series, selection):
+def plot_operating_points(ax, series, selection, numbers=True):
     """|T_m| against |n_m| along each cycle, with the motor's catalog envelope.
 
     The envelope is what the catalog gives (no speed–torque line): the continuous torque and
@@ -30,6 +30,9 @@ def plot_operating_points(ax, series, selection):
         Per cycle: ``motor_speed_rpm`` and ``motor_torque_Nm`` (N,) (``SizingResult.series[j]``).
     selection : JointSelection
         The joint's selected pair (its checks give the envelope).
+    numbers : bool
+        Each line's value in the legend ("RMS 0.039 N·m"); without, the legend only names the
+        lines and stays the same from one sizing to the next (a live panel's).
 
     Returns
     -------
@@ -54,9 +57,9 @@ def plot_operating_points(ax, series, selection):
         artists.append(ax.scatter(np.abs(cycle["motor_speed_rpm"]), np.abs(cycle["motor_torque_Nm"]), s=4,
                                   color=CYCLE_COLORS[k % 4], label=cycle["cycle"], alpha=0.6))
     for _, style, label, limit in _envelope(checks):
-        artists += ax.plot([0, speed, speed], [limit, limit, 0], **style, label=f"{label} {limit:.3g} N·m")
+        artists += ax.plot([0, speed, speed], [limit, limit, 0], **style, label=_valued(label, limit, numbers))
     artists.append(ax.axhline(selection.motor_rms_torque_Nm, color="k", ls="--", lw=0.8,
-                              label=f"RMS {selection.motor_rms_torque_Nm:.3g} N·m"))
+                              label=_valued("RMS", selection.motor_rms_torque_Nm, numbers)))
     ax.set(xlabel="motor speed |n_m| (rpm)", ylabel="motor torque |T_m| (N·m)", title=_motor_title(selection))
     ax.set_xlim(left=0)
     ax.set_ylim(bottom=0)
@@ -75,6 +78,11 @@ def _legend_below(ax):
               bbox_transform=offset_copy(ax.transAxes, ax.figure, y=-28, units="points"))
 
 
+def _valued(label, value, numbers):
+    """A legend label, with the value in N·m or without."""
+    return f"{label} {value:.3g} N·m" if numbers else label
+
+
 def _motor_title(selection):
     return f"joint {selection.joint}: {selection.motor}\nvia {selection.gear}"
 
@@ -88,11 +96,12 @@ def _envelope(checks):
             if np.isfinite(checks[key].limit) and np.isfinite(speed)]
 
 
-def plot_gear_load(ax, series, selection):
+def plot_gear_load(ax, series, selection, numbers=True):
     """|T| at the gear's output over time for each cycle, against the gear's torque limits.
 
     Solid lines: repeated peak T_R, momentary peak T_M and average-torque limit T_A (catalog);
     dotted: what the cycle needs of them, safety factor included.
+    ``numbers`` as :func:`plot_operating_points`.
 
     Returns
     -------
@@ -115,7 +124,7 @@ def plot_gear_load(ax, series, selection):
     for k, cycle in enumerate(series):
         artists += ax.plot(cycle["t_s"], np.abs(cycle["gear_torque_Nm"]), color=CYCLE_COLORS[k % 4], lw=1,
                            label=cycle["cycle"])
-    for value, label, style in _gear_lines(checks):
+    for value, label, style in _gear_lines(checks, numbers):
         artists.append(ax.axhline(value, label=label, **style))
     ax.set(xlabel="t (s)", ylabel="|T| at the gear (N·m)", title=f"joint {selection.joint}: {selection.gear}")
     ax.set_ylim(bottom=0)
@@ -123,15 +132,16 @@ def plot_gear_load(ax, series, selection):
     return artists
 
 
-def _gear_lines(checks):
+def _gear_lines(checks, numbers=True):
     """The gear's lines, (value N·m, label, style): each finite limit (solid), then what is needed of it (dotted)."""
     lines = []
     for key, color, name in (("gear_repeated_peak", "C3", "T_R"), ("gear_momentary_peak", "C4", "T_M"),
                              ("gear_average_torque", "C2", "T_A")):
         check = checks[key]
         if np.isfinite(check.limit):
-            lines.append((check.limit, f"{name} {check.limit:.3g} N·m", dict(color=color, lw=1.2)))
-        lines.append((check.required, f"needed {check.required:.3g} N·m", dict(color=color, lw=1, ls=":")))
+            lines.append((check.limit, _valued(name, check.limit, numbers), dict(color=color, lw=1.2)))
+        lines.append((check.required, _valued("needed", check.required, numbers) if numbers else f"{name} needed",
+                      dict(color=color, lw=1, ls=":")))
     return lines
 
 

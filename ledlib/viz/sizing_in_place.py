@@ -10,18 +10,19 @@ of other parts (another count of lines, no feasible pair); each ``*_extent`` giv
 
 import numpy as np
 
-from .sizing import _checks, _envelope, _gear_lines, _motor_title
+from .sizing import _checks, _envelope, _gear_lines, _motor_title, _valued
 
 #: The extent of a joint with no feasible pair, whose axes show only that: ((0, 1), (0, 1)).
 NOTHING_DRAWN = ((0.0, 1.0), (0.0, 1.0))
 
 
-def update_operating_points(ax, artists, series, selection):
+def update_operating_points(ax, artists, series, selection, numbers=True):
     """Move what :func:`~ledlib.viz.sizing.plot_operating_points` drew to another sizing of the same joint, in place.
 
     The cycles' points, the envelope, the RMS line, their labels in the legend and the title
     follow; the axes' limits are left to the caller. Only possible when the drawing has the
-    same parts (as many cycles, the same envelope lines, a feasible pair).
+    same parts (as many cycles, the same envelope lines, a feasible pair). ``numbers`` as the
+    drawing had them.
 
     Returns
     -------
@@ -54,9 +55,9 @@ def update_operating_points(ax, artists, series, selection):
         scatter.set_offsets(np.column_stack([np.abs(cycle["motor_speed_rpm"]), np.abs(cycle["motor_torque_Nm"])]))
     for line, (_, _, label, limit) in zip(artists[len(series):-1], envelope, strict=True):
         line.set_data([0, speed, speed], [limit, limit, 0])
-        line.set_label(f"{label} {limit:.3g} N·m")
+        line.set_label(_valued(label, limit, numbers))
     artists[-1].set_ydata([selection.motor_rms_torque_Nm] * 2)
-    artists[-1].set_label(f"RMS {selection.motor_rms_torque_Nm:.3g} N·m")
+    artists[-1].set_label(_valued("RMS", selection.motor_rms_torque_Nm, numbers))
     ax.title.set_text(_motor_title(selection))
     _relabel(ax)
     return True
@@ -94,9 +95,13 @@ def _largest(values):
 
 
 def _relabel(ax):
-    """The legend's texts to its handles' labels (the legend lists them in the order it was made with)."""
+    """The legend's texts to its handles' labels (the legend lists them in the order it was made with).
+
+    A text already so is left alone: a legend whose labels hold no numbers stays as it was drawn.
+    """
     for text, label in zip(ax.get_legend().get_texts(), ax.get_legend_handles_labels()[1], strict=True):
-        text.set_text(label)
+        if text.get_text() != label:
+            text.set_text(label)
 
 
 def _styled(line, style):
@@ -104,11 +109,12 @@ def _styled(line, style):
     return line.get_color() == style["color"] and line.get_linestyle() == {":": ":", None: "-"}[style.get("ls")]
 
 
-def update_gear_load(ax, artists, series, selection):
+def update_gear_load(ax, artists, series, selection, numbers=True):
     """Move what :func:`~ledlib.viz.sizing.plot_gear_load` drew to another sizing of the same joint, in place.
 
     The cycles' curves, the limits and what the cycles need of them, their labels in the
-    legend and the title follow; the axes' limits are left to the caller.
+    legend and the title follow; the axes' limits are left to the caller. ``numbers`` as the
+    drawing had them.
 
     Returns
     -------
@@ -130,7 +136,7 @@ def update_gear_load(ax, artists, series, selection):
     """
     if not selection.checks:
         return False
-    lines = _gear_lines(_checks(selection))
+    lines = _gear_lines(_checks(selection), numbers)
     if len(artists) != len(series) + len(lines) or not all(
             _styled(line, style) for line, (_, _, style) in zip(artists[len(series):], lines, strict=True)):
         return False
