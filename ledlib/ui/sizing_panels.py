@@ -33,7 +33,7 @@ from ..viz.sizing import plot_gear_load, plot_margins, plot_mass_history, plot_o
 from ..viz.sizing_in_place import gear_load_extent, operating_points_extent, update_gear_load, update_operating_points
 from .canvas import set_moving
 from .limits import fixed_grid, kept_limits
-from .panel import Panel, slider
+from .panel import Panel, _title_at_top, slider
 
 
 @functools.cache
@@ -211,6 +211,8 @@ def _joint_figures(result, live=False):
         grid = {"gridspec_kw": fixed_grid(fig, 1, n, margins_in, (_GAP_IN, 0.0))} if live else {}
         drawn.append((fig, [plot(ax, series, sel, numbers=not live) for ax, series, sel
                             in zip(fig.subplots(1, n, **grid), result.series, result.selections, strict=True)]))
+        for ax in fig.axes if live else ():
+            _title_at_top(ax)   # not searched for again at every redraw of its axes
     return drawn
 
 
