@@ -67,9 +67,8 @@ def plan(loop):
     >>> from ledlib.control import PD, hold_reference, load_drives
     >>> from ledlib.control.closed_loop import ClosedLoop
     >>> d = load_drives()
-    >>> loop = ClosedLoop(paper_arm(), d, [PD(d, 1000.0, 100.0)], hold_reference([0, 0.5, -1, 0.5], 0.1))
-    >>> plan(loop).law, plan(ClosedLoop(paper_arm(), d, [PD(d, 1000.0, 100.0)], hold_reference([0, 0.5, -1, 0.5], 0.1),
-    ...                                 fast=False))
+    >>> args = paper_arm(), d, [PD(d, 1000.0, 100.0)], hold_reference([0, 0.5, -1, 0.5], 0.1)
+    >>> plan(ClosedLoop(*args)).law, plan(ClosedLoop(*args, fast=False))   # PD; not without compiled closed forms
     (1, None)
     """
     if numba is None or loop.S != 1 or not isinstance(loop.plant, FastModel):
@@ -162,7 +161,8 @@ def _compiled(plant, model):
     """The compiled RK4 loop for a plant's and a model's generated code (made once per pair)."""
     key = (*map(id, plant), *map(id, model))
     if key not in _COMPILED:   # the functions are kept with it: their ids stay theirs
-        _COMPILED[key] = (_build(*(numba.njit(f) for f in plant), *(numba.njit(f) for f in model)), plant, model)
+        jitted = {}   # a model sharing the plant's code shares its compiled functions (and their compiling)
+        _COMPILED[key] = (_build(*(jitted.setdefault(id(f), numba.njit(f)) for f in (*plant, *model))), plant, model)
         while len(_COMPILED) > CACHE_SIZE:
             _COMPILED.pop(next(iter(_COMPILED)))
     return _COMPILED[key][0]
@@ -175,7 +175,7 @@ def _build(inertia, velocity, gravity, model_inertia, model_velocity, model_grav
     end state), so the generated code of D, h, C is called, and compiled, in one place each.
     """
 
-    @numba.njit(cache=False)
+    @numba.njit
     def terms(f_inertia, f_velocity, f_gravity, q, qd, scale, D, h, C):
         """D, h, C times ``scale`` from a closed form's generated code, into D, h, C."""
         n = q.size
@@ -189,7 +189,7 @@ def _build(inertia, velocity, gravity, model_inertia, model_velocity, model_grav
         for i in range(n):
             h[i], C[i] = scale * hv[i], scale * Cv[i]
 
-    @numba.njit(cache=False)
+    @numba.njit
     def control(q, qd, qr, qdr, qddr, ffk, gains, cdrives, v_s, flags, Dm, hm, Cm, torque):
         """The controller's commanded joint torque (the laws of :mod:`ledlib.control.controllers`)."""
         n = q.size
@@ -219,7 +219,7 @@ def _build(inertia, velocity, gravity, model_inertia, model_velocity, model_grav
                 if fric:
                     torque[j] += cdrives[1, j] * qd[j] + cdrives[2, j] * np.tanh(qd[j] / v_s)
 
-    @numba.njit(cache=False)
+    @numba.njit
     def plant_step(qd, torque, pdrives, v_s, D, h, C, qdd, tau, sat):
         """q̈ of the plant under the commanded joint torque: limits, friction, and the solve."""
         n = qd.size
@@ -252,7 +252,7 @@ def _build(inertia, velocity, gravity, model_inertia, model_velocity, model_grav
                 s -= M[j, k] * qdd[k]
             qdd[j] = s / M[j, j]
 
-    @numba.njit(cache=False)
+    @numba.njit
     def integrate(q0, qd0, K, dt, ref_q, ref_qd, ref_qdd, ff, gains, cdrives, pdrives, flags, scales,
                   out_q, out_qd, out_tau, out_sat, bad):
         n = q0.size

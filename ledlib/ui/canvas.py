@@ -228,13 +228,14 @@ def _draw_moving(canvas, moving, stamps):
         Artist → (look, pixels); None keeps nothing.
     """
     renderer = canvas.get_renderer()
-    others = [artist for artist in moving if _look(artist) is None]
-    reach = [artist.get_clip_box() if artist.get_clip_on() else None for artist in others if artist.get_visible()]
+    looks = [_look(artist) for artist in moving]
+    reach = [artist.get_clip_box() if artist.get_clip_on() else None
+             for artist, look in zip(moving, looks, strict=True) if look is None and artist.get_visible()]
     if any(box is None for box in reach):
         stamps = None
     boxes = []
-    for artist in moving:
-        look = None if stamps is None else _look(artist)
+    for artist, look in zip(moving, looks, strict=True):
+        look = None if stamps is None else look
         kept = None if look is None else stamps.get(artist)
         if kept is not None and kept[0] == look:
             canvas.restore_region(kept[2])

@@ -140,7 +140,7 @@ def _gear_lines(checks, numbers=True):
         check = checks[key]
         if np.isfinite(check.limit):
             lines.append((check.limit, _valued(name, check.limit, numbers), dict(color=color, lw=1.2)))
-        lines.append((check.required, _valued("needed", check.required, numbers) if numbers else f"{name} needed",
+        lines.append((check.required, f"needed {check.required:.3g} N·m" if numbers else f"{name} needed",
                       dict(color=color, lw=1, ls=":")))
     return lines
 
