@@ -504,42 +504,50 @@ def test_sizing_panel_moves_its_figures_and_shows_what_new_ones_would(control, v
 
     panel = sizing_panels.sizing_panel()
     figures = panel.figures
-    limits = [[(ax.get_xlim(), ax.get_ylim()) for ax in fig.axes] for fig in figures]
     for fig in figures:
         figure_png(fig)  # the background kept for the moving parts
     panel.controls[control].value = value
     assert panel.figures == figures and panel.result.error is None  # moved in place, not rebuilt
-    fresh = sizing_panels._moving_figures(panel.result.result)  # a new panel's figures
-    sizing_panels._keep_limits(fresh, panel.result.result, limits)
-    for fig, (new, _) in zip(figures, fresh, strict=True):
+    fresh = sizing_panels.LiveSizingFigures()
+    fresh.figures(sizing_panels.sizing_response("aluminium_6061", 0.40, 0.35).result)  # the defaults' limits
+    fresh.forget()  # new figures at those limits
+    for fig, new in zip(figures, fresh.figures(panel.result.result), strict=True):
         assert [ax.get_title() for ax in fig.axes] == [ax.get_title() for ax in new.axes]
-        assert [[t.get_text() for t in ax.get_legend().get_texts()] for ax in fig.axes] == \
-               [[t.get_text() for t in ax.get_legend().get_texts()] for ax in new.axes]
+        assert _legend_texts(fig) == _legend_texts(new)
         assert figure_png(fig) == figure_png(new)
 
 
+def _legend_texts(fig):
+    """The texts of a live sizing figure's legends, one list per axes (they are the figure's)."""
+    return [[t.get_text() for t in legend.get_texts()] for legend in fig.legends]
+
+
 def test_sizing_panel_legends_name_the_lines_and_a_widened_axes_is_redrawn_alone(monkeypatch):
-    """The live legends hold no numbers (the report's do), so a change redraws none; a widening, no figure whole."""
+    """The live legends hold no numbers (the report's do) and are the figure's, so a change redraws none and a
+    widened axes is redrawn alone, without its legend; the report's legends are the axes', with numbers."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.legend import Legend
 
     from ledlib.ui import sizing_panels
 
     panel = sizing_panels.sizing_panel()
-    legends = [[[t.get_text() for t in ax.get_legend().get_texts()] for ax in fig.axes] for fig in panel.figures]
+    legends = [_legend_texts(fig) for fig in panel.figures]
+    assert [len(fig_legends) for fig_legends in legends] == [4, 4]
+    assert not any(ax.get_legend() for fig in panel.figures for ax in fig.axes)
     assert not any("N·m" in text for fig in legends for ax in fig for text in ax)
     for fig in panel.figures:
         figure_png(fig)
-    whole = []
-    draw = FigureCanvasAgg.draw
+    whole, legends_drawn = [], []
+    draw, draw_legend = FigureCanvasAgg.draw, Legend.draw
     monkeypatch.setattr(FigureCanvasAgg, "draw", lambda c: (whole.append(1), draw(c))[1])
+    monkeypatch.setattr(Legend, "draw", lambda legend, r: (legends_drawn.append(legend), draw_legend(legend, r))[1])
     limits = [[ax.get_ylim() for ax in fig.axes] for fig in panel.figures]
     panel.controls["payload_kg"].value = 3.0
     assert [[ax.get_ylim() for ax in fig.axes] for fig in panel.figures] != limits  # some axes widened ...
     for fig in panel.figures:
         figure_png(fig)
-    assert whole == []  # ... and were redrawn alone
-    assert [[[t.get_text() for t in ax.get_legend().get_texts()] for ax in fig.axes]
-            for fig in panel.figures] == legends
+    assert whole == [] and legends_drawn == []  # ... and were redrawn alone, without a legend
+    assert [_legend_texts(fig) for fig in panel.figures] == legends
     report = sizing_panels.report_figures(panel.result.result)
     assert any("N·m" in t.get_text() for _, fig in report[:2] for ax in fig.axes for t in ax.get_legend().get_texts())
 

@@ -171,6 +171,30 @@ def test_changing_the_payload_redraws_the_table_and_the_figure():
     assert app.progress.layout.visibility == "hidden"  # the update finished
 
 
+def test_the_figure_is_moved_in_place_and_shows_what_a_new_one_would(monkeypatch):
+    """A payload change moves the page's torque–speed figure (no whole drawing, even where an axes widens) and the
+    PNG shown is the one a new figure at the first sizing's limits gives."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    from ledlib.ui import canvas
+    from ledlib.ui.sizing_panels import LiveSizingFigures
+
+    app = sizing_app()
+    first, gears = app.response.result, app.response.table["gear"].tolist()
+    whole = []
+    draw = FigureCanvasAgg.draw
+    monkeypatch.setattr(FigureCanvasAgg, "draw", lambda c: (whole.append(c.figure.get_layout_engine()), draw(c))[1])
+    control(app, ipywidgets.FloatSlider, "payload").value = 1.6
+    monkeypatch.setattr(FigureCanvasAgg, "draw", draw)
+    assert app.response.table["gear"].tolist() != gears  # other drives: some axes widen ...
+    assert whole and all(engine is not None for engine in whole)  # ... yet only the report's figures were drawn whole
+    fresh = LiveSizingFigures(kinds=(0,))
+    fresh.figures(first)
+    fresh.forget()
+    [shown] = FIGURE.findall(page(app))
+    assert base64.b64decode(shown) == canvas.figure_png(fresh.figures(app.response.result)[0])
+
+
 def test_the_downloads_are_what_the_size_command_writes_for_the_same_inputs(tmp_path):
     app = sizing_app()
     control(app, ipywidgets.Dropdown, "link material").value = "steel"

@@ -254,6 +254,18 @@ def _title_at_top(ax):
     ax.set_title(ax.get_title(), y=1.0)
 
 
+def _axis_labels_at(ax, y_label_in, x_label_in):
+    """Fix a 2-D Axes' axis labels a set distance (inches) left of and below it, where its tick labels fit.
+
+    Left automatic, each label is placed past its axis's tick labels at every draw (their boxes
+    measured once more): over half of an axes' redraw, and a y label that shifts as the tick
+    labels widen. Fixed, the labels stay put; the tick labels must fit inside those distances.
+    """
+    from matplotlib.transforms import offset_copy
+    ax.yaxis.set_label_coords(0, 0.5, transform=offset_copy(ax.transAxes, ax.figure, x=-y_label_in, units="inches"))
+    ax.xaxis.set_label_coords(0.5, 0, transform=offset_copy(ax.transAxes, ax.figure, y=-x_label_in, units="inches"))
+
+
 def _figure(ncols, width, height, projection=None):
     from matplotlib.figure import Figure
     fig = Figure(figsize=(width, height), layout="constrained")

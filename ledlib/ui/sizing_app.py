@@ -28,9 +28,17 @@ from ..errors import LedlibError
 from ..files import DATA_DIR, read_toml
 from ..sizing.checks import CHECKS
 from ..sizing.command import DEFAULT_CATALOG, DEFAULT_ROBOT, DEFAULT_WORKCELL, report_inputs
-from ..sizing.report import figure_png, png_text, report_html, shown_path, write_csv
+from ..sizing.report import png_text, report_html, shown_path, write_csv
+from . import canvas
 from .panel import in_kernel
-from .sizing_panels import report_figures, sizing_controls, sizing_inputs, sizing_response
+from .sizing_panels import (
+    OPERATING_POINTS_CAPTION,
+    LiveSizingFigures,
+    report_figures,
+    sizing_controls,
+    sizing_inputs,
+    sizing_response,
+)
 
 _CHECK_NAMES = {key: what for key, what, _ in CHECKS}
 #: The selection table's columns: heading (with its unit), the CSV column, how a value is shown.
@@ -222,6 +230,7 @@ class SizingApp(ipywidgets.VBox):
         self.progress = ipywidgets.IntProgress(min=0, max=3, description="updating (step)",
                                                style={"description_width": "initial"})
         self.response, self.csv_text, self.report_page = None, "", ""
+        self._live = {}   # (robot file, catalog) → its torque–speed figure, moved from one sizing to the next
         self.settle_s, self._holding, self._pending, self._sized_at = settle_s, False, None, -math.inf
         files = ipywidgets.HBox([controls["robot_file"], controls["catalog"]])
         design = [controls[name] for name in controls if name not in ("robot_file", "catalog")]
@@ -313,11 +322,12 @@ class SizingApp(ipywidgets.VBox):
                          warn=bool(problems))
         self.selection.value = selection_html(self.response.table)
         self._step(1, "drawing the figure")
-        (caption, torque_speed), *rest = report_figures(result)
-        shown = figure_png(torque_speed)  # drawn once, as the command draws it: the report embeds the same PNG
-        self.figure.value = figure_html(shown, caption)
+        live = self._live.setdefault((values["robot_file"], values["catalog"]), LiveSizingFigures(kinds=(0,)))
+        [torque_speed] = live.figures(result)
+        shown = base64.b64encode(canvas.figure_png(torque_speed)).decode("ascii")
+        self.figure.value = figure_html(shown, OPERATING_POINTS_CAPTION)
         self._step(2, "writing the report")
-        self._write_downloads(values, result, [(caption, shown), *rest])
+        self._write_downloads(values, result, report_figures(result))
         self.progress.layout.visibility = "hidden"
 
     def _write_downloads(self, values, result, figures):

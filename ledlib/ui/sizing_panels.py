@@ -33,7 +33,7 @@ from ..viz.sizing import plot_gear_load, plot_margins, plot_mass_history, plot_o
 from ..viz.sizing_in_place import gear_load_extent, operating_points_extent, update_gear_load, update_operating_points
 from .canvas import set_moving
 from .limits import fixed_grid, kept_limits
-from .panel import Panel, _title_at_top, slider
+from .panel import Panel, _axis_labels_at, _title_at_top, slider
 
 
 @functools.cache
@@ -162,6 +162,11 @@ def _cycles(robot_file, catalog, lengths_m, move_time_factor):
     return cycles, columns
 
 
+#: The torque–speed figure's caption, in the report and in the sizing app.
+OPERATING_POINTS_CAPTION = ("Operating points: motor torque against speed along each cycle, in the motor's "
+                            "catalog envelope")
+
+
 def report_figures(result):
     """The figures of a sizing report: operating points, gear loads, margins, the mass loop.
 
@@ -181,8 +186,7 @@ def report_figures(result):
         plot_margins(margins.subplots(), result.selections)
     loop = Figure(figsize=(5, 3), layout="constrained")
     plot_mass_history(loop.subplots(), result.history)
-    return [("Operating points: motor torque against speed along each cycle, in the motor's catalog envelope",
-             points),
+    return [(OPERATING_POINTS_CAPTION, points),
             ("Gear load: torque at each gear's output along each cycle, against its limits", loads),
             ("Margins: limit / required − 1 of every check (safety factors included)", margins),
             ("Mass loop: the drive masses the arm carried, round by round", loop)]
@@ -196,49 +200,94 @@ _KINDS = ((plot_operating_points, update_operating_points, operating_points_exte
           (plot_gear_load, update_gear_load, gear_load_extent, 4.0, (0.0, 0.05), (0.75, 0.4, 1.3, 0.35)))
 #: Inches between the live panel's axes: their y labels, and legends a little wider than the axes.
 _GAP_IN = 0.85
+#: Inches from the live panel's axes to their y label's right and x label's top: tick labels up to "−1000" fit.
+_LABELS_IN = (0.47, 0.29)
 
 
-def _joint_figures(result, live=False):
-    """The operating-points and gear-load figures, one axes per joint: [(figure, artists per axes)] * 2.
+def _joint_figures(result, live=False, kinds=_KINDS):
+    """Figures of a sizing, one axes per joint: [(figure, artists per axes)], one per kind (:data:`_KINDS`).
 
-    ``live``: the panel's, whose legends only name the lines (the numbers are in the report's) and
-    whose axes sit on a fixed grid, so a change redraws no legend and a widened axes alone.
+    ``live``: the panel's, whose legends only name the lines (the numbers are in the report's)
+    and are the figure's, and whose axes sit on a fixed grid, so a change redraws no legend and
+    a widened axes alone, without its legend.
     """
     n = len(result.selections)
     drawn = []
-    for plot, _, _, height, _, margins_in in _KINDS:
+    for plot, _, _, height, _, margins_in in kinds:
         fig = Figure(figsize=(3.4 * n, height), layout=None if live else "constrained")
         grid = {"gridspec_kw": fixed_grid(fig, 1, n, margins_in, (_GAP_IN, 0.0))} if live else {}
-        drawn.append((fig, [plot(ax, series, sel, numbers=not live) for ax, series, sel
+        drawn.append((fig, [plot(ax, series, sel, live=live) for ax, series, sel
                             in zip(fig.subplots(1, n, **grid), result.series, result.selections, strict=True)]))
         for ax in fig.axes if live else ():
-            _title_at_top(ax)   # not searched for again at every redraw of its axes
+            _title_at_top(ax)   # not searched for again at every redraw of its axes, nor its labels
+            _axis_labels_at(ax, *_LABELS_IN)
     return drawn
 
 
-def _moving_figures(result):
-    """The live :func:`_joint_figures` with what follows the sliders (curves, lines, titles) marked to move."""
-    drawn = _joint_figures(result, live=True)
-    for fig, parts in drawn:
-        set_moving(fig, [*(a for artists in parts for a in artists), *(ax.title for ax in fig.axes)])
-    return drawn
+class LiveSizingFigures:
+    """A sizing's figures kept across sizings of one robot: moved in place over kept limits, or drawn anew.
 
+    The figures of the first sizing set round axis limits; later sizings keep them, widening an
+    axis only where their data leave it (:func:`ledlib.ui.limits.kept_limits`), so a change shows
+    as curves that move, and is drawn fast: what follows the sliders (curves, lines, titles) is
+    marked to move (:func:`ledlib.ui.canvas.set_moving`). Notebook 08's panel shows both kinds,
+    the sizing app (:mod:`ledlib.ui.sizing_app`) the operating points.
 
-def _keep_limits(drawn, result, limits):
-    """Each axes at its kept limits (:func:`ledlib.ui.limits.kept_limits`); one already there is left alone."""
-    for (fig, _), (_, _, extent, _, margins, _), kept_axes in zip(drawn, _KINDS, limits, strict=True):
-        for ax, series, sel, kept in zip(fig.axes, result.series, result.selections, kept_axes, strict=True):
-            for axis, side, (low, high), margin in zip("xy", kept, extent(series, sel), margins, strict=True):
-                new = kept_limits(side, low, high, margin)
-                if getattr(ax, f"get_{axis}lim")() != new:
-                    getattr(ax, f"set_{axis}lim")(new)
+    Parameters
+    ----------
+    kinds : sequence of int
+        Which figures: 0 the operating points, 1 the gear loads (:data:`_KINDS`).
 
+    Examples
+    --------
+    >>> live = LiveSizingFigures()
+    >>> first = live.figures(sizing_response("aluminium_6061", 0.40, 0.35).result)
+    >>> live.figures(sizing_response("aluminium_6061", 0.40, 0.35, payload_kg=0.2).result) == first  # moved
+    True
+    """
 
-def _update(drawn, result):
-    """Move the panel's figures to another sizing in place; False (a new drawing is needed) if a part differs."""
-    return all(update(ax, artists, series, sel, numbers=False)
-               for (fig, parts), (_, update, *_) in zip(drawn, _KINDS, strict=True)
-               for ax, artists, series, sel in zip(fig.axes, parts, result.series, result.selections, strict=True))
+    def __init__(self, kinds=(0, 1)):
+        self.kinds = tuple(_KINDS[k] for k in kinds)
+        self._drawn, self._limits = [], []
+
+    def figures(self, result):
+        """The figures moved to ``result`` (a :class:`~ledlib.sizing.arm.SizingResult` of the same robot).
+
+        Returns
+        -------
+        list of matplotlib.figure.Figure
+            The same figures as last time where their parts are the same (as many cycles, the
+            same limit lines, a feasible pair per joint), else new ones.
+        """
+        if not self._drawn or not self._update(result):
+            self._drawn = _joint_figures(result, live=True, kinds=self.kinds)
+            for fig, parts in self._drawn:
+                set_moving(fig, [*(a for artists in parts for a in artists), *(ax.title for ax in fig.axes)])
+            if not self._limits:  # the first figures set round limits to keep
+                self._keep_limits(result, [[((math.inf, -math.inf),) * 2] * len(fig.axes) for fig, _ in self._drawn])
+                self._limits = [[(ax.get_xlim(), ax.get_ylim()) for ax in fig.axes] for fig, _ in self._drawn]
+        self._keep_limits(result, self._limits)
+        return [fig for fig, _ in self._drawn]
+
+    def forget(self):
+        """Draw the next figures anew (their limits are kept): after a sizing that drew none."""
+        self._drawn = []
+
+    def _keep_limits(self, result, limits):
+        """Each axes at its kept limits; one already there is left alone (a new limit redraws its axes)."""
+        for (fig, _), (_, _, extent, _, margins, _), kept_axes in zip(self._drawn, self.kinds, limits, strict=True):
+            for ax, series, sel, kept in zip(fig.axes, result.series, result.selections, kept_axes, strict=True):
+                for axis, side, (low, high), margin in zip("xy", kept, extent(series, sel), margins, strict=True):
+                    new = kept_limits(side, low, high, margin)
+                    if getattr(ax, f"get_{axis}lim")() != new:
+                        getattr(ax, f"set_{axis}lim")(new)
+
+    def _update(self, result):
+        """Move the figures to another sizing in place; False (a new drawing is needed) if a part differs."""
+        return all(update(ax, artists, series, sel, live=True)
+                   for (fig, parts), (_, update, *_) in zip(self._drawn, self.kinds, strict=True)
+                   for ax, artists, series, sel in zip(fig.axes, parts, result.series, result.selections,
+                                                       strict=True))
 
 
 #: The selection table's columns in the panel's text, and their short headings there (the text
@@ -292,22 +341,14 @@ def sizing_panel(material="aluminium_6061", safety=1.5):
     >>> panel.result.table["gear"].tolist()[1]
     'CSG-25-160-2UH'
     """
-    drawn, limits = [], []
+    live = LiveSizingFigures()
 
     def render(response):
-        """The figures moved in place (their curves, labels and titles over kept axes) or drawn anew."""
+        """The figures moved in place (their curves, labels and titles over the defaults' axes) or drawn anew."""
         if response.error:
-            drawn.clear()
+            live.forget()
             return render_sizing(response)
-        result = response.result
-        if not drawn or not _update(drawn, result):
-            drawn[:] = _moving_figures(result)
-            if not limits:  # the defaults' figures set round limits to keep
-                nowhere = [[((math.inf, -math.inf),) * 2] * len(fig.axes) for fig, _ in drawn]
-                _keep_limits(drawn, result, nowhere)
-                limits[:] = [[(ax.get_xlim(), ax.get_ylim()) for ax in fig.axes] for fig, _ in drawn]
-        _keep_limits(drawn, result, limits)
-        return sizing_text(response), [fig for fig, _ in drawn]
+        return sizing_text(response), live.figures(response.result)
 
     return Panel(sizing_controls(sizing_inputs()[0], material, safety), compute=sizing_response, render=render,
                  columns=3, title="size the paper arm's drives: change the design and watch the selection")

@@ -16,7 +16,7 @@ def _checks(selection):
     return {c.key: c for c in selection.checks}
 
 
-def plot_operating_points(ax, series, selection, numbers=True):
+def plot_operating_points(ax, series, selection, live=False):
     """|T_m| against |n_m| along each cycle, with the motor's catalog envelope.
 
     The envelope is what the catalog gives (no speed–torque line): the continuous torque and
@@ -30,9 +30,11 @@ def plot_operating_points(ax, series, selection, numbers=True):
         Per cycle: ``motor_speed_rpm`` and ``motor_torque_Nm`` (N,) (``SizingResult.series[j]``).
     selection : JointSelection
         The joint's selected pair (its checks give the envelope).
-    numbers : bool
-        Each line's value in the legend ("RMS 0.039 N·m"); without, the legend only names the
-        lines and stays the same from one sizing to the next (a live panel's).
+    live : bool
+        A live panel's drawing: the legend only names the lines (no "RMS 0.039 N·m"), so it
+        stays the same from one sizing to the next, and it is the figure's, not the axes', so
+        an axes redrawn alone (its limits widened) does not redraw it. Otherwise each line's
+        value is in the legend, the axes'.
 
     Returns
     -------
@@ -57,30 +59,33 @@ def plot_operating_points(ax, series, selection, numbers=True):
         artists.append(ax.scatter(np.abs(cycle["motor_speed_rpm"]), np.abs(cycle["motor_torque_Nm"]), s=4,
                                   color=CYCLE_COLORS[k % 4], label=cycle["cycle"], alpha=0.6))
     for _, style, label, limit in _envelope(checks):
-        artists += ax.plot([0, speed, speed], [limit, limit, 0], **style, label=_valued(label, limit, numbers))
+        artists += ax.plot([0, speed, speed], [limit, limit, 0], **style, label=_valued(label, limit, live))
     artists.append(ax.axhline(selection.motor_rms_torque_Nm, color="k", ls="--", lw=0.8,
-                              label=_valued("RMS", selection.motor_rms_torque_Nm, numbers)))
+                              label=_valued("RMS", selection.motor_rms_torque_Nm, live)))
     ax.set(xlabel="motor speed |n_m| (rpm)", ylabel="motor torque |T_m| (N·m)", title=_motor_title(selection))
     ax.set_xlim(left=0)
     ax.set_ylim(bottom=0)
-    _legend_below(ax)
+    _legend_below(ax, live)
     return artists
 
 
-def _legend_below(ax):
-    """The axes' legend under its x label, where no line runs under it.
+def _legend_below(ax, live):
+    """The axes' legend under its x label, where no line runs under it; ``live``: the figure's, clear of the label.
 
-    Placed a fixed distance (28 pt) below the axes rather than a fraction of their height, so
-    a layout engine that makes room for it reaches the same layout from any starting point.
+    Placed a fixed distance below the axes rather than a fraction of their height, so a layout
+    engine that makes room for it reaches the same layout from any starting point. A live
+    legend is the figure's, a little lower (34 pt, not 28): a redrawn axes wipes its box and
+    the 2 px around it, which must not reach the legend.
     """
     from matplotlib.transforms import offset_copy
-    ax.legend(fontsize=7, loc="upper center", ncol=2, bbox_to_anchor=(0.5, 0),
-              bbox_transform=offset_copy(ax.transAxes, ax.figure, y=-28, units="points"))
+    owner = ax.figure if live else ax
+    owner.legend(*ax.get_legend_handles_labels(), fontsize=7, loc="upper center", ncol=2, bbox_to_anchor=(0.5, 0),
+                 bbox_transform=offset_copy(ax.transAxes, ax.figure, y=-34 if live else -28, units="points"))
 
 
-def _valued(label, value, numbers):
-    """A legend label, with the value in N·m or without."""
-    return f"{label} {value:.3g} N·m" if numbers else label
+def _valued(label, value, live):
+    """A legend label: with the value in N·m, or (``live``) without."""
+    return label if live else f"{label} {value:.3g} N·m"
 
 
 def _motor_title(selection):
@@ -96,12 +101,12 @@ def _envelope(checks):
             if np.isfinite(checks[key].limit) and np.isfinite(speed)]
 
 
-def plot_gear_load(ax, series, selection, numbers=True):
+def plot_gear_load(ax, series, selection, live=False):
     """|T| at the gear's output over time for each cycle, against the gear's torque limits.
 
     Solid lines: repeated peak T_R, momentary peak T_M and average-torque limit T_A (catalog);
     dotted: what the cycle needs of them, safety factor included.
-    ``numbers`` as :func:`plot_operating_points`.
+    ``live`` as :func:`plot_operating_points`.
 
     Returns
     -------
@@ -124,23 +129,23 @@ def plot_gear_load(ax, series, selection, numbers=True):
     for k, cycle in enumerate(series):
         artists += ax.plot(cycle["t_s"], np.abs(cycle["gear_torque_Nm"]), color=CYCLE_COLORS[k % 4], lw=1,
                            label=cycle["cycle"])
-    for value, label, style in _gear_lines(checks, numbers):
+    for value, label, style in _gear_lines(checks, live):
         artists.append(ax.axhline(value, label=label, **style))
     ax.set(xlabel="t (s)", ylabel="|T| at the gear (N·m)", title=f"joint {selection.joint}: {selection.gear}")
     ax.set_ylim(bottom=0)
-    _legend_below(ax)
+    _legend_below(ax, live)
     return artists
 
 
-def _gear_lines(checks, numbers=True):
+def _gear_lines(checks, live=False):
     """The gear's lines, (value N·m, label, style): each finite limit (solid), then what is needed of it (dotted)."""
     lines = []
     for key, color, name in (("gear_repeated_peak", "C3", "T_R"), ("gear_momentary_peak", "C4", "T_M"),
                              ("gear_average_torque", "C2", "T_A")):
         check = checks[key]
         if np.isfinite(check.limit):
-            lines.append((check.limit, _valued(name, check.limit, numbers), dict(color=color, lw=1.2)))
-        lines.append((check.required, f"needed {check.required:.3g} N·m" if numbers else f"{name} needed",
+            lines.append((check.limit, _valued(name, check.limit, live), dict(color=color, lw=1.2)))
+        lines.append((check.required, f"{name} needed" if live else f"needed {check.required:.3g} N·m",
                       dict(color=color, lw=1, ls=":")))
     return lines
 

@@ -16,13 +16,13 @@ from .sizing import _checks, _envelope, _gear_lines, _motor_title, _valued
 NOTHING_DRAWN = ((0.0, 1.0), (0.0, 1.0))
 
 
-def update_operating_points(ax, artists, series, selection, numbers=True):
+def update_operating_points(ax, artists, series, selection, live=False):
     """Move what :func:`~ledlib.viz.sizing.plot_operating_points` drew to another sizing of the same joint, in place.
 
     The cycles' points, the envelope, the RMS line, their labels in the legend and the title
     follow; the axes' limits are left to the caller. Only possible when the drawing has the
-    same parts (as many cycles, the same envelope lines, a feasible pair). ``numbers`` as the
-    drawing had them.
+    same parts (as many cycles, the same envelope lines, a feasible pair). ``live`` as the
+    drawing was made (a live legend names the lines alone: it stays as drawn).
 
     Returns
     -------
@@ -55,11 +55,12 @@ def update_operating_points(ax, artists, series, selection, numbers=True):
         scatter.set_offsets(np.column_stack([np.abs(cycle["motor_speed_rpm"]), np.abs(cycle["motor_torque_Nm"])]))
     for line, (_, _, label, limit) in zip(artists[len(series):-1], envelope, strict=True):
         line.set_data([0, speed, speed], [limit, limit, 0])
-        line.set_label(_valued(label, limit, numbers))
+        line.set_label(_valued(label, limit, live))
     artists[-1].set_ydata([selection.motor_rms_torque_Nm] * 2)
-    artists[-1].set_label(_valued("RMS", selection.motor_rms_torque_Nm, numbers))
+    artists[-1].set_label(_valued("RMS", selection.motor_rms_torque_Nm, live))
     ax.title.set_text(_motor_title(selection))
-    _relabel(ax)
+    if not live:
+        _relabel(ax)
     return True
 
 
@@ -95,10 +96,7 @@ def _largest(values):
 
 
 def _relabel(ax):
-    """The legend's texts to its handles' labels (the legend lists them in the order it was made with).
-
-    A text already so is left alone: a legend whose labels hold no numbers stays as it was drawn.
-    """
+    """The axes' legend's texts to its handles' labels (the legend lists them in the order it was made with)."""
     for text, label in zip(ax.get_legend().get_texts(), ax.get_legend_handles_labels()[1], strict=True):
         if text.get_text() != label:
             text.set_text(label)
@@ -109,12 +107,12 @@ def _styled(line, style):
     return line.get_color() == style["color"] and line.get_linestyle() == {":": ":", None: "-"}[style.get("ls")]
 
 
-def update_gear_load(ax, artists, series, selection, numbers=True):
+def update_gear_load(ax, artists, series, selection, live=False):
     """Move what :func:`~ledlib.viz.sizing.plot_gear_load` drew to another sizing of the same joint, in place.
 
     The cycles' curves, the limits and what the cycles need of them, their labels in the
-    legend and the title follow; the axes' limits are left to the caller. ``numbers`` as the
-    drawing had them.
+    legend and the title follow; the axes' limits are left to the caller. ``live`` as the
+    drawing was made (:func:`update_operating_points`).
 
     Returns
     -------
@@ -136,7 +134,7 @@ def update_gear_load(ax, artists, series, selection, numbers=True):
     """
     if not selection.checks:
         return False
-    lines = _gear_lines(_checks(selection), numbers)
+    lines = _gear_lines(_checks(selection), live)
     if len(artists) != len(series) + len(lines) or not all(
             _styled(line, style) for line, (_, _, style) in zip(artists[len(series):], lines, strict=True)):
         return False
@@ -146,7 +144,8 @@ def update_gear_load(ax, artists, series, selection, numbers=True):
         line.set_ydata([value, value])
         line.set_label(label)
     ax.title.set_text(f"joint {selection.joint}: {selection.gear}")
-    _relabel(ax)
+    if not live:
+        _relabel(ax)
     return True
 
 
