@@ -542,14 +542,30 @@ def test_sizing_panel_legends_name_the_lines_and_a_widened_axes_is_redrawn_alone
     monkeypatch.setattr(FigureCanvasAgg, "draw", lambda c: (whole.append(1), draw(c))[1])
     monkeypatch.setattr(Legend, "draw", lambda legend, r: (legends_drawn.append(legend), draw_legend(legend, r))[1])
     limits = [[ax.get_ylim() for ax in fig.axes] for fig in panel.figures]
-    panel.controls["payload_kg"].value = 3.0
-    assert [[ax.get_ylim() for ax in fig.axes] for fig in panel.figures] != limits  # some axes widened ...
+    panel.controls["safety"].value = 3.0   # a joint's needs pass twice its drive's limits (payloads to 5 kg do not)
+    assert [[ax.get_ylim() for ax in fig.axes] for fig in panel.figures] != limits  # an axes widened ...
     for fig in panel.figures:
         figure_png(fig)
     assert whole == [] and legends_drawn == []  # ... and were redrawn alone, without a legend
     assert [_legend_texts(fig) for fig in panel.figures] == legends
     report = sizing_panels.report_figures(panel.result.result)
     assert any("N·m" in t.get_text() for _, fig in report[:2] for ax in fig.axes for t in ax.get_legend().get_texts())
+
+
+def test_sizing_panel_torque_axes_leave_room_for_the_next_drive():
+    """Payloads to 5 kg pick bigger gears and motors, whose limit lines stay on the defaults' axes: none widens."""
+    from ledlib.ui import sizing_panels
+
+    panel = sizing_panels.sizing_panel()
+    limits = [[(ax.get_xlim(), ax.get_ylim()) for ax in fig.axes] for fig in panel.figures]
+    tops = [max(line.get_ydata()[0] for line in ax.get_lines()) for ax in panel.figures[1].axes]  # the gears' T_M
+    assert all(ax.get_ylim()[1] >= 2 * top for ax, top in zip(panel.figures[1].axes, tops, strict=True))
+    gears = panel.result.table["gear"].tolist()
+    for payload in (0.5, 1.0, 1.6, 3.0, 5.0):
+        panel.controls["payload_kg"].value = payload
+        assert [[(ax.get_xlim(), ax.get_ylim()) for ax in fig.axes] for fig in panel.figures] == limits, payload
+    sizes = [[int(gear.split("-")[1]) for gear in selection] for selection in (gears, panel.result.table["gear"])]
+    assert all(b >= a for a, b in zip(*sizes, strict=True)) and sizes[1] != sizes[0]  # CSG-20-160 → CSG-25-160
 
 
 def test_sizing_panel_through_a_design_nothing_can_drive_and_back():

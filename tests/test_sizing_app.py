@@ -186,7 +186,7 @@ def test_the_figure_is_moved_in_place_and_shows_what_a_new_one_would(monkeypatch
     monkeypatch.setattr(FigureCanvasAgg, "draw", lambda c: (whole.append(c.figure.get_layout_engine()), draw(c))[1])
     control(app, ipywidgets.FloatSlider, "payload").value = 1.6
     monkeypatch.setattr(FigureCanvasAgg, "draw", draw)
-    assert app.response.table["gear"].tolist() != gears  # other drives: some axes widen ...
+    assert app.response.table["gear"].tolist() != gears  # other drives ...
     assert whole and all(engine is not None for engine in whole)  # ... yet only the report's figures were drawn whole
     fresh = LiveSizingFigures(kinds=(0,))
     fresh.figures(first)

@@ -79,7 +79,7 @@ def round_limit(value, up):
     return min(r for r in rounded if r >= value) if up else max(r for r in rounded if r <= value)
 
 
-def kept_limits(kept, low, high, margin=0.05):
+def kept_limits(kept, low, high, margin=0.05, room=1.0):
     """Axis limits ``kept``, a side moved only where the data leave it.
 
     The side moves past the data by ``margin`` of their range, out to a round value
@@ -96,6 +96,10 @@ def kept_limits(kept, low, high, margin=0.05):
     margin : float
         Fraction of the data's range added past each end before rounding; 0 for an axis whose
         ends are the data's own (a time axis from the start to the end of a cycle).
+    room : float
+        A top that moves moves out to at least ``room`` times the data's (positive) top: room
+        for data that step up (a larger drive's catalog limits), so that the next step does not
+        widen the axis again.
 
     Returns
     -------
@@ -109,9 +113,12 @@ def kept_limits(kept, low, high, margin=0.05):
     (-7.5, 50.0)
     >>> kept_limits((math.inf, -math.inf), 0.0, 7.5, margin=0)   # a cycle's time: from its start to its end
     (0.0, 7.5)
+    >>> kept_limits((math.inf, -math.inf), 0.0, 191.0, room=2.0), kept_limits((0.0, 500.0), 0.0, 408.0, room=2.0)
+    ((-10.0, 500.0), (0.0, 500.0))
     """
     lo, hi = kept
     span = (high - low) or abs(high) or 20.0  # a flat curve still gets an axis of some height
     pad = margin * span or (0.0 if high > low else 0.05 * span)
+    top = max(high + pad, room * high)
     return (lo if lo <= low else round_limit(low - pad, up=False),
-            hi if high <= hi else round_limit(high + pad, up=True))
+            hi if high <= hi else round_limit(top if math.isfinite(top) else high + pad, up=True))

@@ -13,6 +13,7 @@ reuses the compute, the controls and the report's figures.
 import functools
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import ipywidgets
 from matplotlib.figure import Figure
@@ -192,12 +193,22 @@ def report_figures(result):
             ("Mass loop: the drive masses the arm carried, round by round", loop)]
 
 
-#: The panel's figures, per joint: what each draws, how it moves to another sizing, how far it reaches,
-#: its height (inches), the margins of its x and y limits (the gear load's x is a cycle's time), and the
-#: live panel's fixed grid around its axes, inches (left, right, bottom, top: its legend below, its title above).
-_KINDS = ((plot_operating_points, update_operating_points, operating_points_extent, 4.0, (0.05, 0.05),
-           (0.75, 0.4, 1.15, 0.55)),
-          (plot_gear_load, update_gear_load, gear_load_extent, 4.0, (0.0, 0.05), (0.75, 0.4, 1.3, 0.35)))
+class _Kind(NamedTuple):
+    """One of the panel's figures, an axes per joint: how it is drawn, moved and bounded."""
+
+    plot: object      #: draws a joint's axes (ledlib.viz.sizing)
+    update: object    #: moves that drawing to another sizing (ledlib.viz.sizing_in_place)
+    extent: object    #: how far the drawing reaches
+    height_in: float
+    margins: tuple    #: of the x and y limits (kept_limits); the gear load's x is a cycle's time
+    rooms: tuple      #: of the x and y limits: torques leave room for the next larger drive's limits
+    grid_in: tuple    #: the live figure's fixed grid: left, right, bottom (its legends), top (its titles)
+
+
+_KINDS = (_Kind(plot_operating_points, update_operating_points, operating_points_extent, 4.0, (0.05, 0.05),
+                (1.0, 2.0), (0.75, 0.4, 1.15, 0.55)),
+          _Kind(plot_gear_load, update_gear_load, gear_load_extent, 4.0, (0.0, 0.05), (1.0, 2.0),
+                (0.75, 0.4, 1.3, 0.35)))
 #: Inches between the live panel's axes: their y labels, and legends a little wider than the axes.
 _GAP_IN = 0.85
 #: Inches from the live panel's axes to their y label's right and x label's top: tick labels up to "−1000" fit.
@@ -213,10 +224,10 @@ def _joint_figures(result, live=False, kinds=_KINDS):
     """
     n = len(result.selections)
     drawn = []
-    for plot, _, _, height, _, margins_in in kinds:
-        fig = Figure(figsize=(3.4 * n, height), layout=None if live else "constrained")
-        grid = {"gridspec_kw": fixed_grid(fig, 1, n, margins_in, (_GAP_IN, 0.0))} if live else {}
-        drawn.append((fig, [plot(ax, series, sel, live=live) for ax, series, sel
+    for kind in kinds:
+        fig = Figure(figsize=(3.4 * n, kind.height_in), layout=None if live else "constrained")
+        grid = {"gridspec_kw": fixed_grid(fig, 1, n, kind.grid_in, (_GAP_IN, 0.0))} if live else {}
+        drawn.append((fig, [kind.plot(ax, series, sel, live=live) for ax, series, sel
                             in zip(fig.subplots(1, n, **grid), result.series, result.selections, strict=True)]))
         for ax in fig.axes if live else ():
             _title_at_top(ax)   # not searched for again at every redraw of its axes, nor its labels
@@ -230,8 +241,12 @@ class LiveSizingFigures:
     The figures of the first sizing set round axis limits; later sizings keep them, widening an
     axis only where their data leave it (:func:`ledlib.ui.limits.kept_limits`), so a change shows
     as curves that move, and is drawn fast: what follows the sliders (curves, lines, titles) is
-    marked to move (:func:`ledlib.ui.canvas.set_moving`). Notebook 08's panel shows both kinds,
-    the sizing app (:mod:`ledlib.ui.sizing_app`) the operating points.
+    marked to move (:func:`ledlib.ui.canvas.set_moving`). A torque axis reaches at least twice
+    the largest torque drawn (mostly a catalog limit): room for the next size's limits (in
+    ``data/actuators`` a strain-wave gear's next size has 1.7–2.2 times its momentary peak, a
+    motor's 1.2–2.6 times its peak torque), so a heavier payload that picks the next size shows
+    on the same axes and does not redraw them. Notebook 08's panel shows both kinds, the sizing
+    app (:mod:`ledlib.ui.sizing_app`) the operating points.
 
     Parameters
     ----------
@@ -275,17 +290,18 @@ class LiveSizingFigures:
 
     def _keep_limits(self, result, limits):
         """Each axes at its kept limits; one already there is left alone (a new limit redraws its axes)."""
-        for (fig, _), (_, _, extent, _, margins, _), kept_axes in zip(self._drawn, self.kinds, limits, strict=True):
+        for (fig, _), kind, kept_axes in zip(self._drawn, self.kinds, limits, strict=True):
             for ax, series, sel, kept in zip(fig.axes, result.series, result.selections, kept_axes, strict=True):
-                for axis, side, (low, high), margin in zip("xy", kept, extent(series, sel), margins, strict=True):
-                    new = kept_limits(side, low, high, margin)
+                for axis, side, (low, high), margin, room in zip("xy", kept, kind.extent(series, sel), kind.margins,
+                                                                 kind.rooms, strict=True):
+                    new = kept_limits(side, low, high, margin, room)
                     if getattr(ax, f"get_{axis}lim")() != new:
                         getattr(ax, f"set_{axis}lim")(new)
 
     def _update(self, result):
         """Move the figures to another sizing in place; False (a new drawing is needed) if a part differs."""
-        return all(update(ax, artists, series, sel, live=True)
-                   for (fig, parts), (_, update, *_) in zip(self._drawn, self.kinds, strict=True)
+        return all(kind.update(ax, artists, series, sel, live=True)
+                   for (fig, parts), kind in zip(self._drawn, self.kinds, strict=True)
                    for ax, artists, series, sel in zip(fig.axes, parts, result.series, result.selections,
                                                        strict=True))
 
