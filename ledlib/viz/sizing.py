@@ -55,9 +55,9 @@ def plot_operating_points(ax, series, selection, live=False):
     checks = _checks(selection)
     speed = checks["motor_speed"].limit
     artists = []
-    for k, cycle in enumerate(series):
-        artists.append(ax.scatter(np.abs(cycle["motor_speed_rpm"]), np.abs(cycle["motor_torque_Nm"]), s=4,
-                                  color=CYCLE_COLORS[k % 4], label=cycle["cycle"], alpha=0.6))
+    for k, cycle in enumerate(series):   # points as a line's markers: drawn faster than a scatter's
+        artists += ax.plot(np.abs(cycle["motor_speed_rpm"]), np.abs(cycle["motor_torque_Nm"]), "o", ms=2, mew=0,
+                           color=CYCLE_COLORS[k % 4], label=cycle["cycle"], alpha=0.6)
     for _, style, label, limit in _envelope(checks):
         artists += ax.plot([0, speed, speed], [limit, limit, 0], **style, label=_valued(label, limit, live))
     artists.append(ax.axhline(selection.motor_rms_torque_Nm, color="k", ls="--", lw=0.8,

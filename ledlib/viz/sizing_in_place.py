@@ -51,8 +51,8 @@ def update_operating_points(ax, artists, series, selection, live=False):
             _styled(line, style) for line, (_, style, _, _) in zip(artists[len(series):-1], envelope, strict=True)):
         return False
     speed = checks["motor_speed"].limit
-    for scatter, cycle in zip(artists, series, strict=False):  # the cycles come first
-        scatter.set_offsets(np.column_stack([np.abs(cycle["motor_speed_rpm"]), np.abs(cycle["motor_torque_Nm"])]))
+    for points, cycle in zip(artists, series, strict=False):  # the cycles come first
+        points.set_data(np.abs(cycle["motor_speed_rpm"]), np.abs(cycle["motor_torque_Nm"]))
     for line, (_, _, label, limit) in zip(artists[len(series):-1], envelope, strict=True):
         line.set_data([0, speed, speed], [limit, limit, 0])
         line.set_label(_valued(label, limit, live))
