@@ -322,6 +322,24 @@ def test_an_unclipped_moving_artist_keeps_every_text_drawn():
     assert not canvas._STAMPS[fig]
 
 
+@pytest.mark.parametrize("face, mode", [("white", "RGB"), ((1.0, 1.0, 1.0, 0.5), "RGBA"), ("none", "RGBA")])
+def test_an_opaque_figure_is_sent_as_rgb_and_a_transparent_one_keeps_its_alpha(face, mode):
+    """The same picture in fewer bytes where every pixel is opaque; where not, the alpha stays."""
+    import io
+
+    import numpy as np
+    from matplotlib.figure import Figure
+    from PIL import Image
+
+    fig = Figure(figsize=(2, 1), facecolor=face)
+    fig.subplots().plot([0, 1], [0, 1])
+    image = Image.open(io.BytesIO(figure_png(fig)))
+    assert image.mode == mode
+    drawn = np.asarray(fig.canvas.buffer_rgba())
+    assert np.array_equal(np.asarray(image), drawn[..., :3] if mode == "RGB" else drawn)
+    assert (drawn[..., 3] == 255).all() == (mode == "RGB")   # RGB only where no alpha is lost
+
+
 def test_a_figure_with_moving_artists_is_not_kept_alive_by_them():
     import gc
     import weakref

@@ -77,7 +77,7 @@ def figure_png(fig, dpi=100):
     draws it; drawing the canvas lays it out and draws it in one pass. With moving artists
     (:func:`set_moving`) and nothing else changed since the last call, only they are drawn,
     over the kept background. The PNG is compressed fast (level 1): about a tenth larger,
-    about half the encoding time.
+    about half the encoding time; an opaque figure's is RGB.
 
     Parameters
     ----------
@@ -129,6 +129,8 @@ def figure_png(fig, dpi=100):
         for ax in fig.axes:
             ax.stale = False
         image = Image.frombuffer("RGBA", size[0], canvas.buffer_rgba())
+        if _opaque(fig):
+            image = image.convert("RGB")   # the same picture, a quarter fewer bytes to compress and send
         buffer = io.BytesIO()
         image.save(buffer, format="png", compress_level=1, dpi=(dpi, dpi))
     finally:
@@ -138,6 +140,12 @@ def figure_png(fig, dpi=100):
             _STAMPS.pop(fig, None)
             _BOXES.pop(fig, None)
     return buffer.getvalue()
+
+
+def _opaque(fig):
+    """True if every pixel of the figure is opaque: its face is (what is drawn over it keeps it so)."""
+    from matplotlib.colors import to_rgba
+    return fig.patch.get_visible() and to_rgba(fig.patch.get_facecolor(), fig.patch.get_alpha())[3] == 1.0
 
 
 def _boxes(fig, renderer):
