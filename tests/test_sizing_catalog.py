@@ -148,3 +148,11 @@ def test_materials_in_pascal_and_an_unknown_unit(tmp_path):
     bad.write_text("name,description,density_kg_m3,elastic_modulus_MPa,kind,source\nx,y,1000,2000,typical,handbook\n")
     with pytest.raises(LedlibError, match="column 'elastic_modulus_MPa': unknown unit 'MPa'"):
         load_materials(bad)
+
+
+@pytest.mark.parametrize("name", ["wood", None, 5, ["steel"]])
+def test_a_material_that_is_not_a_listed_name_gets_one_line_naming_the_choices(name):
+    from ledlib.sizing.catalog import material
+
+    with pytest.raises(LedlibError, match=r"is not in .*materials.csv: choose from aluminium_6061, "):
+        material(name)

@@ -298,7 +298,7 @@ def material(name, path=DEFAULT_MATERIALS):
     ledlib.errors.LedlibError: material 'wood' is not in .../materials.csv: choose from aluminium_6061, ...
     """
     table = load_materials(path)
-    if name not in table:
+    if not isinstance(name, str) or name not in table:
         raise LedlibError(f"material {name!r} is not in {resolve(path)}: choose from {', '.join(sorted(table))}")
     return table[name]
 

@@ -136,12 +136,19 @@ def sizing_response(material, l2, l3, payload_kg=0.0, move_time_factor=1.0, safe
         structure, loaded_catalog, _ = sizing_inputs(robot_file, catalog)
         lengths = list(structure.lengths_m)
         lengths[1:3] = [l2, l3]
-        arm = structure.with_material(material).with_payload(payload_kg).with_lengths(lengths)
+        known = _materials().get(material) if isinstance(material, str) else None
+        arm = structure.with_material(known or material).with_payload(payload_kg).with_lengths(lengths)
         cycles, columns = _cycles(robot_file, catalog, tuple(lengths), move_time_factor)
         result = size_arm(arm, cycles, loaded_catalog, Rules(torque_safety=safety), columns=columns)
     except LedlibError as err:
         return SizingResponse(error=str(err))
     return SizingResponse(error=None, result=result, table=selection_table(result))
+
+
+@functools.cache
+def _materials():
+    """``data/materials.csv``, read once (as the robot file and the catalog are, :func:`sizing_inputs`)."""
+    return load_materials()
 
 
 @functools.lru_cache(maxsize=16)
