@@ -80,6 +80,7 @@ def _legend_below(ax, live):
     from matplotlib.transforms import offset_copy
     owner = ax.figure if live else ax
     owner.legend(*ax.get_legend_handles_labels(), fontsize=7, loc="upper center", ncol=2, bbox_to_anchor=(0.5, 0),
+                 markerscale=3,  # the cycles' points, 2 pt on the axes, legible in the legend
                  bbox_transform=offset_copy(ax.transAxes, ax.figure, y=-34 if live else -28, units="points"))
 
 
