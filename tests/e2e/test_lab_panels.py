@@ -356,11 +356,14 @@ def test_sizing_panel(lab, lab_server, shots, request, redraw_samples, artifacts
     tables.append(_selection(text))
     shots(lab, "payload-0.5")
     assert tables[-1] != tables[0], f"the selection at 0.5 kg is the one at 0 kg: {tables[0]}"
+    for step in (1, 2):  # more samples of the redraw: one arrow step each
+        tables.append(_selection(_change(lab, panel, timer, "keyboard", lambda: press(payload, "ArrowRight"))))
+        assert readout(payload) == pytest.approx(0.5 + 0.1 * step)
     text = _change(lab, panel, timer, "drag", lambda: drag(lab, payload, 0.3))
     shots(lab, "payload-dragged")
     assert readout(payload) >= 1.5
     tables.append(_selection(text))
-    assert tables[-1] != tables[-2], f"the selection at {readout(payload)} kg is the one at 0.5 kg: {tables[-1]}"
+    assert tables[-1] != tables[-2], f"the selection at {readout(payload)} kg is the one at 0.7 kg: {tables[-1]}"
     for lighter, heavier in itertools.pairwise(tables):
         assert all(h >= w for joint in lighter for h, w in zip(_sizes(heavier)[joint], _sizes(lighter)[joint],
                                                                strict=True)), f"a drive got smaller: {tables}"
