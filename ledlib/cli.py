@@ -200,7 +200,7 @@ def run_size(args):
     from .sizing.command import run
 
     def figures(result):  # only drawn for --report
-        from .ui.sizing_panels import report_figures
+        from .ui.sizing_figures import report_figures
 
         return report_figures(result)
 

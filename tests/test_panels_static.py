@@ -518,7 +518,7 @@ def test_control_panel_moves_its_curves_and_shows_what_a_new_figure_would(contro
 
 @pytest.mark.parametrize("control, value", [("payload_kg", 3.0), ("move_time_factor", 0.6), ("l2", 0.55)])
 def test_sizing_panel_moves_its_figures_and_shows_what_new_ones_would(control, value):
-    from ledlib.ui import sizing_panels
+    from ledlib.ui import sizing_figures, sizing_panels
 
     panel = sizing_panels.sizing_panel()
     figures = panel.figures
@@ -526,7 +526,7 @@ def test_sizing_panel_moves_its_figures_and_shows_what_new_ones_would(control, v
         figure_png(fig)  # the background kept for the moving parts
     panel.controls[control].value = value
     assert panel.figures == figures and panel.result.error is None  # moved in place, not rebuilt
-    fresh = sizing_panels.LiveSizingFigures()
+    fresh = sizing_figures.LiveSizingFigures()
     fresh.figures(sizing_panels.sizing_response("aluminium_6061", 0.40, 0.35).result)  # the defaults' limits
     fresh.forget()  # new figures at those limits
     for fig, new in zip(figures, fresh.figures(panel.result.result), strict=True):
@@ -546,7 +546,7 @@ def test_sizing_panel_legends_name_the_lines_and_a_widened_axes_is_redrawn_alone
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.legend import Legend
 
-    from ledlib.ui import sizing_panels
+    from ledlib.ui import sizing_figures, sizing_panels
 
     panel = sizing_panels.sizing_panel()
     legends = [_legend_texts(fig) for fig in panel.figures]
@@ -566,7 +566,7 @@ def test_sizing_panel_legends_name_the_lines_and_a_widened_axes_is_redrawn_alone
         figure_png(fig)
     assert whole == [] and legends_drawn == []  # ... and were redrawn alone, without a legend
     assert [_legend_texts(fig) for fig in panel.figures] == legends
-    report = sizing_panels.report_figures(panel.result.result)
+    report = sizing_figures.report_figures(panel.result.result)
     assert any("N·m" in t.get_text() for _, fig in report[:2] for ax in fig.axes for t in ax.get_legend().get_texts())
 
 

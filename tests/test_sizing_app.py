@@ -21,7 +21,8 @@ from ledlib.files import DATA_DIR
 from ledlib.sizing import command
 from ledlib.sizing.report import CSV_COLUMNS
 from ledlib.ui.sizing_app import sizing_app
-from ledlib.ui.sizing_panels import report_figures, sizing_response
+from ledlib.ui.sizing_figures import report_figures
+from ledlib.ui.sizing_panels import sizing_response
 
 LINK = re.compile(r'<a download="(?P<name>[^"]+)" href="data:(?P<kind>[^;"]+);base64,(?P<data>[^"]+)">'
                   r'(?P<text>[^<]+)</a>')
@@ -177,7 +178,7 @@ def test_the_figure_is_moved_in_place_and_shows_what_a_new_one_would(monkeypatch
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
     from ledlib.ui import canvas
-    from ledlib.ui.sizing_panels import LiveSizingFigures
+    from ledlib.ui.sizing_figures import LiveSizingFigures
 
     app = sizing_app()
     first, gears = app.response.result, app.response.table["gear"].tolist()

@@ -13,7 +13,8 @@ from ledlib.files import DATA_DIR
 from ledlib.sizing import command
 from ledlib.sizing.bench import sizing_benchmark
 from ledlib.sizing.report import CSV_COLUMNS
-from ledlib.ui.sizing_panels import report_figures, sizing_panel, sizing_response
+from ledlib.ui.sizing_figures import report_figures
+from ledlib.ui.sizing_panels import sizing_panel, sizing_response
 from ledlib.viz import sizing as viz
 
 REQUIRED_COLUMNS = ("joint", "peak_torque_Nm", "rms_torque_Nm", "peak_speed_rad_s", "peak_power_W", "gear",

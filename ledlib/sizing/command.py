@@ -7,6 +7,7 @@ This module imports nothing heavy until :func:`run`, so building the parser stay
 """
 
 import math
+import shlex
 import sys
 
 from ..errors import LedlibError
@@ -101,7 +102,7 @@ def run(args, figures=None):
         From a parser :func:`add_arguments` filled.
     figures : callable, optional
         ``figures(result) -> [(caption, Figure)]`` for the HTML report
-        (:func:`ledlib.ui.sizing_panels.report_figures`; ``python -m ledlib size`` passes it). Without
+        (:func:`ledlib.ui.sizing_figures.report_figures`; ``python -m ledlib size`` passes it). Without
         it the report has the tables only.
 
     Raises
@@ -222,3 +223,37 @@ def report_inputs(robot_path, cycle_names, workcell, catalog_path, catalog, mate
             "catalog": f"{shown(catalog_path)} ({len(catalog.gears)} gears, {len(catalog.motors)} motors)",
             "material": material if material is not None else "as in the robot file",
             "payload": f"{payload_kg:g} kg", "torque safety factor": f"{safety:g}"}
+
+
+def size_command(values, file_lengths_m):
+    """The ``python -m ledlib size`` line that writes the same CSV and report, or None if it has no options for them.
+
+    Parameters
+    ----------
+    values : dict
+        The sizing app's values: :func:`ledlib.ui.sizing_panels.sizing_response`'s arguments.
+    file_lengths_m : sequence of float
+        The robot file's link lengths, m: the command cannot change them.
+
+    Returns
+    -------
+    str or None
+        None when l2, l3 differ from the file's or the move time is not the time law's (factor 1).
+
+    Examples
+    --------
+    >>> values = dict(robot_file="data/robots/paper_arm.toml", catalog="data/actuators", material="steel",
+    ...               l2=0.40, l3=0.35, payload_kg=2.0, move_time_factor=1.0, safety=1.5)
+    >>> size_command(values, (0.2, 0.40, 0.35, 0.1))  # doctest: +NORMALIZE_WHITESPACE
+    'python -m ledlib size --robot data/robots/paper_arm.toml --catalog data/actuators --material steel --payload 2
+     --safety 1.5 --csv selection.csv --report sizing-report.html'
+    >>> size_command(dict(values, move_time_factor=1.2), (0.2, 0.40, 0.35, 0.1)) is None
+    True
+    """
+    lengths = zip((values["l2"], values["l3"]), file_lengths_m[1:3], strict=True)
+    if values["move_time_factor"] != 1 or not all(math.isclose(a, b, rel_tol=1e-5, abs_tol=1e-8) for a, b in lengths):
+        return None
+    return shlex.join(["python", "-m", "ledlib", "size", "--robot", values["robot_file"], "--catalog",
+                       values["catalog"], "--material", values["material"], "--payload", f"{values['payload_kg']:g}",
+                       "--safety", f"{values['safety']:g}", "--csv", "selection.csv", "--report",
+                       "sizing-report.html"])

@@ -3,7 +3,7 @@
 The HTML report is one file an engineer can attach to a design review: the inputs and
 assumptions, the requirements, the selected drives with the margin of every check, and the
 figures embedded as base64 PNG (no external file, script or style sheet). The figures are
-given to :func:`report_html` already drawn (:func:`ledlib.viz.sizing.report_figures` draws
+given to :func:`report_html` already drawn (:func:`ledlib.ui.sizing_figures.report_figures` draws
 them: plotting lives in ``viz``, above this layer).
 """
 

@@ -27,18 +27,12 @@ import numpy as np
 from ..errors import LedlibError
 from ..files import DATA_DIR, read_toml
 from ..sizing.checks import CHECKS
-from ..sizing.command import DEFAULT_CATALOG, DEFAULT_ROBOT, DEFAULT_WORKCELL, report_inputs
+from ..sizing.command import DEFAULT_CATALOG, DEFAULT_ROBOT, DEFAULT_WORKCELL, report_inputs, size_command
 from ..sizing.report import png_text, report_html, shown_path, write_csv
 from . import canvas
 from .panel import in_kernel
-from .sizing_panels import (
-    OPERATING_POINTS_CAPTION,
-    LiveSizingFigures,
-    report_figures,
-    sizing_controls,
-    sizing_inputs,
-    sizing_response,
-)
+from .sizing_figures import OPERATING_POINTS_CAPTION, LiveSizingFigures, report_figures
+from .sizing_panels import sizing_controls, sizing_inputs, sizing_response
 
 _CHECK_NAMES = {key: what for key, what, _ in CHECKS}
 #: The selection table's columns: heading (with its unit), the CSV column, how a value is shown.
@@ -160,39 +154,6 @@ def downloads_html(csv_text, report_page):
     return (f'<div class="ledlib-downloads"><a download="selection.csv" href="{uri("text/csv", csv_text)}">'
             f'Download selection (CSV)</a><a download="sizing-report.html" href="{uri("text/html", report_page)}">'
             f'Download report (HTML)</a></div>')
-
-
-def size_command(values, file_lengths_m):
-    """The ``python -m ledlib size`` line that writes the same CSV and report, or None if it has no options for them.
-
-    Parameters
-    ----------
-    values : dict
-        The app's values: :func:`sizing_response`'s arguments.
-    file_lengths_m : sequence of float
-        The robot file's link lengths, m: the command cannot change them.
-
-    Returns
-    -------
-    str or None
-        None when l2, l3 differ from the file's or the move time is not the time law's (factor 1).
-
-    Examples
-    --------
-    >>> values = dict(robot_file="data/robots/paper_arm.toml", catalog="data/actuators", material="steel",
-    ...               l2=0.40, l3=0.35, payload_kg=2.0, move_time_factor=1.0, safety=1.5)
-    >>> size_command(values, (0.2, 0.40, 0.35, 0.1))  # doctest: +NORMALIZE_WHITESPACE
-    'python -m ledlib size --robot data/robots/paper_arm.toml --catalog data/actuators --material steel --payload 2
-     --safety 1.5 --csv selection.csv --report sizing-report.html'
-    >>> size_command(dict(values, move_time_factor=1.2), (0.2, 0.40, 0.35, 0.1)) is None
-    True
-    """
-    if values["move_time_factor"] != 1 or not np.allclose([values["l2"], values["l3"]], file_lengths_m[1:3]):
-        return None
-    return shlex.join(["python", "-m", "ledlib", "size", "--robot", values["robot_file"], "--catalog",
-                       values["catalog"], "--material", values["material"], "--payload", f"{values['payload_kg']:g}",
-                       "--safety", f"{values['safety']:g}", "--csv", "selection.csv", "--report",
-                       "sizing-report.html"])
 
 
 class SizingApp(ipywidgets.VBox):
