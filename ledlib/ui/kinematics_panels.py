@@ -6,6 +6,7 @@ import numpy as np
 from ..errors import LedlibError
 from ..paper.arm import paper_arm
 from ..viz.arm import draw_arm_pose, move_arm
+from .canvas import set_moving
 from .panel import Panel, _figure, _title_at_top, slider
 
 
@@ -108,13 +109,17 @@ def reach_m(robot):
 
 
 def _fix_limits(arm, reach):
-    """±``reach`` (m) on every axis of a drawing (z from −reach too: the arm can point down)."""
+    """±``reach`` (m) on every axis of a drawing (z from −reach too: the arm can point down).
+
+    An axis already there is left alone: setting it again would mark the figure changed, and
+    the next image would be drawn whole rather than the arm over the kept background.
+    """
     ax = arm.links.axes
-    ax.set_xlim(-1.05 * reach, 1.05 * reach)
-    ax.set_ylim(-1.05 * reach, 1.05 * reach)
-    if arm.view == "3d":
-        ax.set_zlim(-1.05 * reach, 1.05 * reach)
-    else:
+    limits = (-1.05 * reach, 1.05 * reach)
+    for axis in ("x", "y", "z") if arm.view == "3d" else ("x", "y"):
+        if tuple(getattr(ax, f"get_{axis}lim")()) != limits:
+            getattr(ax, f"set_{axis}lim")(limits)
+    if arm.view != "3d" and (ax.get_aspect(), ax.get_adjustable()) != (1.0, "box"):
         ax.set_aspect("equal", adjustable="box")   # both limits fixed: the box keeps the scale true
 
 
@@ -124,7 +129,7 @@ def _arm_figure(frames, views, reach):
     Every view shows ±``reach`` (m) on each axis, whatever the pose, so a change of angle is a
     change of the drawing, not of the scale; with the limits fixed the layout cannot change
     either, so it is computed once and kept (a redraw without the layout pass is about twice as
-    fast).
+    fast); in a 2-D view the arm is drawn over the kept rest (:func:`ledlib.ui.canvas.set_moving`).
     """
     fig, axes = _figure(len(views), 4.2 * len(views), 3.8, [("3d" if v == "3d" else None) for v in views])
     arms = []
@@ -135,4 +140,10 @@ def _arm_figure(frames, views, reach):
         _fix_limits(arms[-1], reach)
     fig.draw_without_rendering()
     fig.set_layout_engine("none")
+    set_moving(fig, [part for arm in arms if arm.view != "3d" for part in _parts(arm)])  # a 3-D view is drawn whole
     return fig, arms
+
+
+def _parts(arm):
+    """Every artist of a drawn pose: the links, joints, tool, frame axes and frame numbers."""
+    return [arm.links, arm.joints, arm.tool, *(line for lines in arm.frame_axes for line in lines), *arm.labels]
