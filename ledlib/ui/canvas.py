@@ -175,7 +175,7 @@ def _redraw_axes_alone(canvas, fig):
     stale = [child for child in fig.get_children() if child.stale]
     if not stale or not all(isinstance(child, Axes) and child in boxes for child in stale):
         return False
-    if fig.patch.get_alpha() not in (None, 1.0) or fig.patch.get_linewidth():
+    if not _opaque(fig) or fig.patch.get_linewidth():
         return False   # a wiped box is the patch's opaque face only where the patch has no edge
     pixels = np.asarray(canvas.buffer_rgba())
     face = np.round(255 * np.array(to_rgba(fig.patch.get_facecolor()))).astype(np.uint8)

@@ -24,7 +24,7 @@ from ..paper.arm import paper_arm, paper_arm_parameters
 from ..viz.series import plot_joint_series
 from ..workcell.cell import CASES
 from .canvas import set_moving
-from .limits import kept_limits
+from .limits import kept_limits, set_limits
 from .panel import Panel, slider
 
 
@@ -284,10 +284,10 @@ def _keep_limits(axes, response, reference, xlim, ylim):
     times = [response.t, *([reference.t] if len(shown) > 4 else [])]
     start, end = min(float(t[0]) for t in times), max(float(t[-1]) for t in times)
     for k, ax in enumerate(axes):
-        if xlim is not None and ax.get_xlim() != (new := kept_limits(tuple(xlim[k]), start, end)):
-            ax.set_xlim(new)
-        if ylim is not None and ax.get_ylim() != (new := kept_limits(tuple(ylim[k]), low[k], high[k])):
-            ax.set_ylim(new)
+        if xlim is not None:
+            set_limits(ax, "x", kept_limits(tuple(xlim[k]), start, end))
+        if ylim is not None:
+            set_limits(ax, "y", kept_limits(tuple(ylim[k]), low[k], high[k]))
 
 
 def update_response_figure(fig, artists, response, reference=None, xlim=None, ylim=None):

@@ -29,7 +29,7 @@ from ..model.robot_file import load_robot
 from ..validate import real_number
 from ..viz.series import plot_joint_series
 from .canvas import set_moving
-from .limits import fixed_grid, kept_limits
+from .limits import fixed_grid, kept_limits, set_limits
 from .panel import Panel, _title_at_top, slider
 
 
@@ -223,17 +223,12 @@ def _keep_limits(fig, response, limits):
     if limits is None:
         return
     axes = np.reshape(fig.axes, (2, -1))
-    _set(axes[0, 0], "x", kept_limits(limits["x"], float(response.t[0]), float(response.t[-1])))  # shared by all
+    set_limits(axes[0, 0], "x", kept_limits(limits["x"], float(response.t[0]), float(response.t[-1])))  # shared by all
     error = np.vstack([response.error_mrad, np.full((2, response.error_mrad.shape[1]), ERROR_FLOOR_MRAD) * [[-1], [1]]])
     torque = np.vstack([response.torque_Nm, response.limit_Nm, -response.limit_Nm])
     for row, values, kept in ((0, error, limits["error"]), (1, torque, limits["torque"])):
         for ax, column, side in zip(axes[row], values.T, kept, strict=True):
-            _set(ax, "y", kept_limits(side, float(column.min()), float(column.max())))
-
-
-def _set(ax, axis, limits):
-    if getattr(ax, f"get_{axis}lim")() != limits:
-        getattr(ax, f"set_{axis}lim")(limits)
+            set_limits(ax, "y", kept_limits(side, float(column.min()), float(column.max())))
 
 
 def update_control_figure(fig, lines, response, limits):

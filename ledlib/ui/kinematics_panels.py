@@ -7,6 +7,7 @@ from ..errors import LedlibError
 from ..paper.arm import paper_arm
 from ..viz.arm import draw_arm_pose, move_arm
 from .canvas import set_moving
+from .limits import set_limits
 from .panel import Panel, _figure, _title_at_top, slider
 
 
@@ -111,14 +112,12 @@ def reach_m(robot):
 def _fix_limits(arm, reach):
     """±``reach`` (m) on every axis of a drawing (z from −reach too: the arm can point down).
 
-    An axis already there is left alone: setting it again would mark the figure changed, and
-    the next image would be drawn whole rather than the arm over the kept background.
+    What is already so is left alone (:func:`ledlib.ui.limits.set_limits`): the arm is then
+    drawn over the kept background.
     """
     ax = arm.links.axes
-    limits = (-1.05 * reach, 1.05 * reach)
     for axis in ("x", "y", "z") if arm.view == "3d" else ("x", "y"):
-        if tuple(getattr(ax, f"get_{axis}lim")()) != limits:
-            getattr(ax, f"set_{axis}lim")(limits)
+        set_limits(ax, axis, (-1.05 * reach, 1.05 * reach))
     if arm.view != "3d" and (ax.get_aspect(), ax.get_adjustable()) != (1.0, "box"):
         ax.set_aspect("equal", adjustable="box")   # both limits fixed: the box keeps the scale true
 

@@ -3,7 +3,8 @@
 :func:`fixed_grid` places a grid of axes by margins in inches, a layout no tick label can move
 (an axes whose limits change is then redrawn alone, :func:`ledlib.ui.canvas.figure_png`);
 :func:`kept_limits` keeps an axis's limits across redraws, widening a side only where the data
-leave it, out to a round value (:func:`round_limit`).
+leave it, out to a round value (:func:`round_limit`); :func:`set_limits` sets them only where
+they differ.
 """
 
 import math
@@ -122,3 +123,30 @@ def kept_limits(kept, low, high, margin=0.05, room=1.0):
     top = max(high + pad, room * high)
     return (lo if lo <= low else round_limit(low - pad, up=False),
             hi if high <= hi else round_limit(top if math.isfinite(top) else high + pad, up=True))
+
+
+def set_limits(ax, axis, limits):
+    """Set an axis's limits, leaving an axis already there alone.
+
+    Setting the same limits again marks the figure changed, and its next image would be drawn
+    whole (or the axes alone) instead of only its moving artists (:mod:`ledlib.ui.canvas`).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    axis : {"x", "y", "z"}
+    limits : tuple of (float, float)
+        In the data's unit.
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> ax = Figure().subplots()
+    >>> _ = ax.set_xlim(0, 1); ax.stale = False
+    >>> set_limits(ax, "x", (0.0, 1.0)); ax.stale
+    False
+    >>> set_limits(ax, "x", (0.0, 2.0)); ax.stale, ax.get_xlim()
+    (True, (np.float64(0.0), np.float64(2.0)))
+    """
+    if tuple(getattr(ax, f"get_{axis}lim")()) != tuple(limits):
+        getattr(ax, f"set_{axis}lim")(limits)

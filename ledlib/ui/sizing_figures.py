@@ -15,7 +15,7 @@ from matplotlib.figure import Figure
 from ..viz.sizing import plot_gear_load, plot_margins, plot_mass_history, plot_operating_points
 from ..viz.sizing_in_place import gear_load_extent, operating_points_extent, update_gear_load, update_operating_points
 from .canvas import set_moving
-from .limits import fixed_grid, kept_limits
+from .limits import fixed_grid, kept_limits, set_limits
 from .panel import _axis_labels_at, _title_at_top
 
 #: The torque–speed figure's caption, in the report and in the sizing app.
@@ -151,9 +151,7 @@ class LiveSizingFigures:
             for ax, series, sel, kept in zip(fig.axes, result.series, result.selections, kept_axes, strict=True):
                 for axis, side, (low, high), margin, room in zip("xy", kept, kind.extent(series, sel), kind.margins,
                                                                  kind.rooms, strict=True):
-                    new = kept_limits(side, low, high, margin, room)
-                    if getattr(ax, f"get_{axis}lim")() != new:
-                        getattr(ax, f"set_{axis}lim")(new)
+                    set_limits(ax, axis, kept_limits(side, low, high, margin, room))
 
     def _update(self, result):
         """Move the figures to another sizing in place; False (a new drawing is needed) if a part differs."""
