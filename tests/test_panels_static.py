@@ -17,6 +17,7 @@ from matplotlib.layout_engine import PlaceHolderLayoutEngine
 from nbconvert import HTMLExporter
 from PIL import Image
 
+from ledlib import LedlibError
 from ledlib.cases import paper_case, torque_stats
 from ledlib.ui import canvas, case_panels, inertia_panels, kinematics_panels
 from ledlib.ui import limits as axis_limits
@@ -623,3 +624,31 @@ def test_sizing_panel_through_a_design_nothing_can_drive_and_back():
     for control, value in (("payload_kg", 0.0), ("safety", 1.5), ("move_time_factor", 1.0)):
         panel.controls[control].value = value
     assert [figure_png(fig) for fig in panel.figures] == defaults
+
+
+@pytest.mark.parametrize("low, high", [(float("nan"), 1.0), (0.0, float("inf")), ("0", 1.0), (None, 1.0)])
+def test_kept_limits_refuse_data_ends_that_are_not_finite_numbers(low, high):
+    with pytest.raises(LedlibError, match="kept_limits: the data's ends must be finite numbers"):
+        axis_limits.kept_limits((0.0, 1.0), low, high)
+
+
+@pytest.mark.parametrize("kinds", [(), (2,), ("0",), (True,), 0])
+def test_live_sizing_figures_refuse_kinds_that_are_not_theirs(kinds):
+    from ledlib.ui.sizing_figures import LiveSizingFigures
+
+    with pytest.raises(LedlibError, match=r"kinds must be some of 0 \(operating points\) and 1 \(gear loads\)"):
+        LiveSizingFigures(kinds)
+
+
+def test_live_sizing_figures_refuse_what_is_not_a_sizing_of_the_same_robot():
+    from ledlib.ui.sizing_figures import LiveSizingFigures
+    from ledlib.ui.sizing_panels import sizing_response
+
+    live = LiveSizingFigures(kinds=(0,))
+    with pytest.raises(LedlibError, match="expected a sizing result of some joints, got NoneType"):
+        live.figures(None)
+    result = sizing_response("aluminium_6061", 0.40, 0.35).result
+    live.figures(result)
+    three = type(result)(**{**vars(result), "selections": result.selections[:3], "series": result.series[:3]})
+    with pytest.raises(LedlibError, match="expected a sizing result of 4 joints, got SizingResult of 3 joints"):
+        live.figures(three)

@@ -8,6 +8,9 @@ they differ.
 """
 
 import math
+import numbers
+
+from ..errors import LedlibError
 
 
 def fixed_grid(fig, rows, columns, margins_in, gaps_in):
@@ -106,6 +109,11 @@ def kept_limits(kept, low, high, margin=0.05, room=1.0):
     -------
     tuple of (float, float)
 
+    Raises
+    ------
+    LedlibError
+        ``low`` or ``high`` is not a finite number.
+
     Examples
     --------
     >>> kept_limits((-5.0, 50.0), -1.0, 49.0), kept_limits((-5.0, 50.0), -1.0, 52.0)
@@ -117,6 +125,8 @@ def kept_limits(kept, low, high, margin=0.05, room=1.0):
     >>> kept_limits((math.inf, -math.inf), 0.0, 191.0, room=2.0), kept_limits((0.0, 500.0), 0.0, 408.0, room=2.0)
     ((-10.0, 500.0), (0.0, 500.0))
     """
+    if not all(isinstance(v, numbers.Real) and math.isfinite(v) for v in (low, high)):
+        raise LedlibError(f"kept_limits: the data's ends must be finite numbers, got {low!r} and {high!r}")
     lo, hi = kept
     span = (high - low) or abs(high) or 20.0  # a flat curve still gets an axis of some height
     pad = margin * span or (0.0 if high > low else 0.05 * span)

@@ -12,6 +12,7 @@ from typing import NamedTuple
 
 from matplotlib.figure import Figure
 
+from ..errors import LedlibError
 from ..viz.sizing import plot_gear_load, plot_margins, plot_mass_history, plot_operating_points
 from ..viz.sizing_in_place import gear_load_extent, operating_points_extent, update_gear_load, update_operating_points
 from .canvas import set_moving
@@ -119,8 +120,12 @@ class LiveSizingFigures:
     """
 
     def __init__(self, kinds=(0, 1)):
+        kinds = tuple(kinds) if isinstance(kinds, (tuple, list)) else ()
+        if not kinds or not all(type(k) is int and 0 <= k < len(_KINDS) for k in kinds):
+            raise LedlibError(f"LiveSizingFigures: kinds must be some of 0 (operating points) and 1 (gear loads), "
+                              f"got {kinds or None!r}")
         self.kinds = tuple(_KINDS[k] for k in kinds)
-        self._drawn, self._limits = [], []
+        self._drawn, self._limits, self._joints = [], [], None
 
     def figures(self, result):
         """The figures moved to ``result`` (a :class:`~ledlib.sizing.arm.SizingResult` of the same robot).
@@ -130,7 +135,17 @@ class LiveSizingFigures:
         list of matplotlib.figure.Figure
             The same figures as last time where their parts are the same (as many cycles, the
             same limit lines, a feasible pair per joint), else new ones.
+
+        Raises
+        ------
+        LedlibError
+            ``result`` is not a sizing, or not of as many joints as the first.
         """
+        joints = len(getattr(result, "selections", None) or ()) if hasattr(result, "series") else 0
+        if not joints or joints != (self._joints or joints):
+            raise LedlibError(f"LiveSizingFigures.figures: expected a sizing result of {self._joints or 'some'} "
+                              f"joints, got {type(result).__name__}" + (f" of {joints} joints" if joints else ""))
+        self._joints = joints
         if not self._drawn or not self._update(result):
             self._drawn = _joint_figures(result, live=True, kinds=self.kinds)
             for fig, parts in self._drawn:
