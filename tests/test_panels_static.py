@@ -512,14 +512,44 @@ def test_in_place_updates_refuse_a_drawing_of_another_size():
 
 
 def test_control_panel_error_axes_do_not_magnify_rounding():
-    """A perfect model tracks to rounding: its error axes stay at the floor (±0.01 mrad), the curves flat."""
-    from ledlib.ui.control_panels import ERROR_FLOOR_MRAD, control_panel
+    """A perfect model tracks to rounding: its errors are drawn flat at the floor of the fixed log axes."""
+    from ledlib.ui.control_panels import ERROR_AXIS_MRAD, ERROR_FLOOR_MRAD, control_panel
 
     panel = control_panel(strategy="computed-torque")
-    assert np.abs(panel.result.error_mrad).max() < 1e-3 * ERROR_FLOOR_MRAD
+    assert np.abs(panel.result.error_mrad).max() < 0.1 * ERROR_FLOOR_MRAD  # 1e-5 mrad: integration error
     for ax in panel.figures[0].axes[:4]:
-        low, high = ax.get_ylim()
-        assert -2 * ERROR_FLOOR_MRAD <= low <= -ERROR_FLOOR_MRAD and ERROR_FLOOR_MRAD <= high <= 2 * ERROR_FLOOR_MRAD
+        assert ax.get_yscale() == "log" and ax.get_ylim() == ERROR_AXIS_MRAD
+        assert np.all(ax.get_lines()[0].get_ydata() == ERROR_FLOOR_MRAD)
+
+
+def test_control_panel_error_axes_stay_put_over_the_settings(monkeypatch):
+    """Model masses −50 … +50 %, ω 5 … 30 rad/s and every strategy move only the curves: nothing redrawn but them."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    from ledlib.control import ALL_STRATEGIES
+    from ledlib.ui import canvas
+    from ledlib.ui.control_panels import ERROR_AXIS_MRAD, ERROR_FLOOR_MRAD, control_panel
+
+    panel = control_panel()
+    fig = panel.figures[0]
+    figure_png(fig)
+    whole, alone = [], []
+    draw, redraw_alone = FigureCanvasAgg.draw, canvas._redraw_axes_alone
+    monkeypatch.setattr(FigureCanvasAgg, "draw", lambda c: (whole.append(1), draw(c))[1])
+    monkeypatch.setattr(canvas, "_redraw_axes_alone", lambda c, f: (alone.append(1), redraw_alone(c, f))[1])
+    peaks = []
+    for control, values in (("mismatch_pct", (-50.0, -20.0, 10.0, 30.0, 50.0, 0.0)), ("omega_rad_s", (5.0, 30.0)),
+                            ("strategy", ALL_STRATEGIES)):
+        for value in values:
+            panel.controls[control].value = value
+            assert panel.result.error is None and panel.figures[0] is fig
+            figure_png(fig)
+            peaks.append(np.abs(panel.result.error_mrad).max())
+            for ax, column in zip(fig.axes[:4], panel.result.error_mrad.T, strict=True):
+                assert ax.get_ylim() == ERROR_AXIS_MRAD
+                np.testing.assert_array_equal(ax.get_lines()[0].get_ydata(), np.maximum(abs(column), ERROR_FLOOR_MRAD))
+    assert whole == [] and alone == []
+    assert min(peaks) < ERROR_FLOOR_MRAD < 10 < max(peaks) < ERROR_AXIS_MRAD[1]  # four decades and more, on the axes
 
 
 @pytest.mark.parametrize("control, value", [("omega_rad_s", 30.0), ("speed", 1.5), ("strategy", "pd")])
@@ -531,7 +561,7 @@ def test_control_panel_moves_its_curves_and_shows_what_a_new_figure_would(contro
     axes = np.reshape(fig.axes, (2, -1))
     limits = {"x": axes[0, 0].get_xlim(), "error": [ax.get_ylim() for ax in axes[0]],
               "torque": [ax.get_ylim() for ax in axes[1]]}
-    for ax, row in zip(fig.axes, [*panel.result.error_mrad.T, *panel.result.torque_Nm.T], strict=True):
+    for ax, row in zip(fig.axes[4:], panel.result.torque_Nm.T, strict=True):
         lo, hi = ax.get_ylim()
         assert lo < row.min() and row.max() < hi and lo == axis_limits.round_limit(lo, up=False)  # round, around it
     panel.controls[control].value = value

@@ -147,9 +147,10 @@ def render_control(response, limits=None):
     ----------
     response : ControlResponse
     limits : dict, optional
-        ``{"x": (s, s), "error": [(mrad, mrad)] * n, "torque": [(N·m, N·m)] * n}``: the limits
-        to keep (the default figure's), widened only where a curve leaves them
-        (:func:`ledlib.ui.limits.kept_limits`); autoscaled if None.
+        ``{"x": (s, s), "torque": [(N·m, N·m)] * n}``: the limits to keep (the default
+        figure's), widened only where a curve leaves them (:func:`ledlib.ui.limits.kept_limits`);
+        autoscaled if None. The error axes are fixed (:data:`ERROR_AXIS_MRAD`); any other key
+        is not read.
 
     Returns
     -------
@@ -173,7 +174,10 @@ def render_control(response, limits=None):
 def draw_control(response):
     """A new figure of a response: errors (top row) and joint torques with their limits (bottom row).
 
-    The error and torque curves are the figure's moving artists (:func:`ledlib.ui.canvas.set_moving`).
+    The errors are drawn as magnitudes on fixed logarithmic axes (:data:`ERROR_AXIS_MRAD`, the
+    1 mrad criterion of notebook 07 dotted): the strategies' errors span ten decades, from
+    rounding to hundreds of mrad, and no setting of the panel moves these axes. The error and
+    torque curves are the figure's moving artists (:func:`ledlib.ui.canvas.set_moving`).
 
     Returns
     -------
@@ -189,13 +193,16 @@ def draw_control(response):
     """
     fig = Figure(figsize=(13, 5))   # a fixed grid: an axes whose limits widen is redrawn alone
     axes = fig.subplots(2, 4, sharex=True, gridspec_kw=fixed_grid(fig, 2, 4, LEGEND_MARGINS_IN, (0.85, 0.3)))
-    errors = plot_joint_series(axes[0], response.t, {"error q_ref − q": response.error_mrad}, "error (mrad)")
+    errors = plot_joint_series(axes[0], response.t, {"error |q_ref − q|": _error_drawn(response)}, "|error| (mrad)")
     torques = plot_joint_series(axes[1], response.t, {"joint torque N η τ_m": response.torque_Nm}, "torque (N·m)",
                                 titles=[""] * len(axes[1]))
     for ax, limit in zip(axes[1], response.limit_Nm, strict=True):
         ax.axhline(limit, color="r", lw=0.8, ls="--", label="torque limit")
         ax.axhline(-limit, color="r", lw=0.8, ls="--")
     for ax in axes[0]:
+        ax.set_yscale("log")
+        ax.set_ylim(ERROR_AXIS_MRAD)
+        ax.axhline(ERROR_CRITERION_MRAD, color="0.4", lw=0.8, ls=":", label=f"{ERROR_CRITERION_MRAD:g} mrad")
         _title_at_top(ax)
         ax.set_xlabel("")   # the shared time axis is labelled once, under the torques
     (error_handles, error_labels), (torque_handles, torque_labels) = (ax.get_legend_handles_labels()
@@ -213,9 +220,19 @@ def draw_control(response):
 
 #: The figure's margins around its grid of axes, inches (left, right, bottom, top): the legend is in the right one.
 LEGEND_MARGINS_IN = (0.8, 2.0, 0.55, 0.35)
-#: The error axes reach at least ±this, mrad: a joint tracked to rounding (1e-6 mrad) draws a flat line,
-#: not its integration noise magnified to fill the axes (and redrawn whole at every change of it).
-ERROR_FLOOR_MRAD = 0.01
+#: The error axes' fixed range, mrad (logarithmic). Within the panel's settings the peak errors reach
+#: from 1e-8 (the exact model: rounding) to about 1e3 mrad (drives-only, ω 5 rad/s, speed x3).
+ERROR_AXIS_MRAD = (5e-4, 1e4)
+#: An error below this is drawn at it, mrad, just above the axes' bottom: tracked to rounding or
+#: integration error, a flat line at the floor rather than noise.
+ERROR_FLOOR_MRAD = 1e-3
+#: The tracking criterion of notebook 07's closed-loop study, mrad (about 0.7 mm at the tool): dotted.
+ERROR_CRITERION_MRAD = 1.0
+
+
+def _error_drawn(response):
+    """The error magnitudes as drawn, mrad, (K + 1, n): at least :data:`ERROR_FLOOR_MRAD`."""
+    return np.maximum(np.abs(response.error_mrad), ERROR_FLOOR_MRAD)
 
 
 def _keep_limits(fig, response, limits):
@@ -224,11 +241,9 @@ def _keep_limits(fig, response, limits):
         return
     axes = np.reshape(fig.axes, (2, -1))
     set_limits(axes[0, 0], "x", kept_limits(limits["x"], float(response.t[0]), float(response.t[-1])))  # shared by all
-    error = np.vstack([response.error_mrad, np.full((2, response.error_mrad.shape[1]), ERROR_FLOOR_MRAD) * [[-1], [1]]])
     torque = np.vstack([response.torque_Nm, response.limit_Nm, -response.limit_Nm])
-    for row, values, kept in ((0, error, limits["error"]), (1, torque, limits["torque"])):
-        for ax, column, side in zip(axes[row], values.T, kept, strict=True):
-            set_limits(ax, "y", kept_limits(side, float(column.min()), float(column.max())))
+    for ax, column, side in zip(axes[1], torque.T, limits["torque"], strict=True):
+        set_limits(ax, "y", kept_limits(side, float(column.min()), float(column.max())))
 
 
 def update_control_figure(fig, lines, response, limits):
@@ -242,8 +257,9 @@ def update_control_figure(fig, lines, response, limits):
     """
     if response.error:
         return False
+    errors = _error_drawn(response)
     for (kind, joint), line in lines.items():
-        line.set_data(response.t, (response.error_mrad if kind == "error" else response.torque_Nm)[:, joint - 1])
+        line.set_data(response.t, (errors if kind == "error" else response.torque_Nm)[:, joint - 1])
     _keep_limits(fig, response, limits)
     return True
 
@@ -284,11 +300,9 @@ def control_panel(case="1", strategy="computed-torque-diagonal"):
             drawn["fig"], drawn["lines"] = draw_control(response)
             if not limits:  # the first figure drawn (the defaults') sets round limits to keep
                 nowhere = [(math.inf, -math.inf)] * response.error_mrad.shape[1]
-                _keep_limits(drawn["fig"], response, {"x": drawn["fig"].axes[0].get_xlim(), "error": nowhere,
-                                                      "torque": nowhere})
+                _keep_limits(drawn["fig"], response, {"x": drawn["fig"].axes[0].get_xlim(), "torque": nowhere})
                 axes = np.reshape(drawn["fig"].axes, (2, -1))
-                limits.update(x=axes[0, 0].get_xlim(), error=[ax.get_ylim() for ax in axes[0]],
-                              torque=[ax.get_ylim() for ax in axes[1]])
+                limits.update(x=axes[0, 0].get_xlim(), torque=[ax.get_ylim() for ax in axes[1]])
             _keep_limits(drawn["fig"], response, limits)
         return control_text(response), [drawn["fig"]]
 
