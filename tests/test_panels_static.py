@@ -441,14 +441,15 @@ def test_panel_coalesces_a_burst_of_changes_into_one_redisplay_in_a_kernel(tmp_p
     assert "image/png" in outputs[0][1]["data"]
 
 
-def test_joint_angles_panel_draws_the_arm_over_the_kept_axes_as_a_new_figure_would(monkeypatch):
+@pytest.mark.parametrize("views", [("side", "top"), ("side", "top", "3d")])
+def test_joint_angles_panel_draws_the_arm_over_the_kept_axes_as_a_new_figure_would(views, monkeypatch):
     """A change of angle moves the arm's artists over the kept background: nothing else is drawn again (the
     limits and aspect left alone mark nothing changed), and the image is the one a new figure of the pose gives."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
     from ledlib import paper_arm
 
-    panel = kinematics_panels.joint_angles_panel()
+    panel = kinematics_panels.joint_angles_panel(views=views)
     fig = panel.figures[0]
     figure_png(fig)
     whole = []
@@ -460,7 +461,7 @@ def test_joint_angles_panel_draws_the_arm_over_the_kept_axes_as_a_new_figure_wou
     monkeypatch.setattr(FigureCanvasAgg, "draw", draw)
     assert whole == []
     frames, _ = kinematics_panels.arm_pose([0.0, 77.0, -60.0, 30.0])
-    fresh, _ = kinematics_panels._arm_figure(frames, ("side", "top"), kinematics_panels.reach_m(paper_arm()))
+    fresh, _ = kinematics_panels._arm_figure(frames, views, kinematics_panels.reach_m(paper_arm()))
     assert moved == figure_png(fresh)
 
 

@@ -89,8 +89,7 @@ def joint_angles_panel(robot=None, q_deg=(0.0, 30.0, -60.0, 30.0), views=("side"
         x, y, z = (0.0 if abs(v) < 5e-4 else v for v in tool)
         if drawn:  # the same figure and limits, the arm moved in it (faster than a new one)
             for arm in drawn["arms"]:
-                move_arm(arm, frames)
-                _fix_limits(arm, reach_m(robot))
+                move_arm(arm, frames, keep_limits=True)   # at ±reach, set with the figure
         else:
             drawn["fig"], drawn["arms"] = _arm_figure(frames, views, reach_m(robot))
         return f"tool at x = {x:.3f} m, y = {y:.3f} m, z = {z:.3f} m", [drawn["fig"]]
@@ -128,7 +127,8 @@ def _arm_figure(frames, views, reach):
     Every view shows ±``reach`` (m) on each axis, whatever the pose, so a change of angle is a
     change of the drawing, not of the scale; with the limits fixed the layout cannot change
     either, so it is computed once and kept (a redraw without the layout pass is about twice as
-    fast); in a 2-D view the arm is drawn over the kept rest (:func:`ledlib.ui.canvas.set_moving`).
+    fast); the arm is drawn over the kept rest (:func:`ledlib.ui.canvas.set_moving`), in a 3-D view
+    too: its lines and labels project themselves with the view's kept projection.
     """
     fig, axes = _figure(len(views), 4.2 * len(views), 3.8, [("3d" if v == "3d" else None) for v in views])
     arms = []
@@ -139,7 +139,7 @@ def _arm_figure(frames, views, reach):
         _fix_limits(arms[-1], reach)
     fig.draw_without_rendering()
     fig.set_layout_engine("none")
-    set_moving(fig, [part for arm in arms if arm.view != "3d" for part in _parts(arm)])  # a 3-D view is drawn whole
+    set_moving(fig, [part for arm in arms for part in _parts(arm)])
     return fig, arms
 
 

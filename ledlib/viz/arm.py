@@ -146,7 +146,7 @@ def draw_arm_pose(ax, frames, view="side", color="C0", label=None, frame_axes=0.
     return ArmArtists(view, links, joints, tool, axes, float(frame_axes), labels)
 
 
-def move_arm(drawn, frames):
+def move_arm(drawn, frames, keep_limits=False):
     """Move a drawn pose (:func:`draw_arm_pose`) to new frames in place: ``set_data``, no new artists.
 
     Everything else drawn stays. The limits follow as for a new drawing: a 2-D Axes autoscales
@@ -158,6 +158,9 @@ def move_arm(drawn, frames):
     drawn : ArmArtists
     frames : array_like, (L + 1, 4, 4)
         T_0^i of the new pose, as many frames as drawn.
+    keep_limits : bool
+        True: the limits stay as they are, in every view (a caller that fixes its own, as the
+        joint-angles panel does: limits set again mark the figure changed).
 
     Examples
     --------
@@ -189,6 +192,8 @@ def move_arm(drawn, frames):
             else:
                 label.set_position(point)
     ax = drawn.links.axes
+    if keep_limits:
+        return
     if not is_3d:
         ax.relim()
         ax.autoscale_view()
