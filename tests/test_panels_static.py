@@ -277,6 +277,34 @@ def test_case_panel_redraw_draws_only_what_moves_while_the_axes_hold(control, st
     assert figure_png(fig) == quick and full_draws == [1]
 
 
+def test_case_panel_widens_an_axes_alone_with_room_for_the_next_steps(monkeypatch):
+    """A heavier tool link (m4 1.5 → 2.5 kg) leaves joint 4's torque axis: that axes alone is redrawn (the grid
+    is fixed), out to 1.5 times (ROOM) the torque past it, and the image is a new figure's at those limits."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    panel = case_panels.case_torque_panel("1")
+    default = case_panels.case_response("1", **panel.values())
+    fig = panel.figures[0]
+    xlim, ylim = [ax.get_xlim() for ax in fig.axes], _ylims(panel)
+    figure_png(fig)
+    whole = []
+    draw = FigureCanvasAgg.draw
+    monkeypatch.setattr(FigureCanvasAgg, "draw", lambda canvas: (whole.append(1), draw(canvas))[1])
+    panel.controls["m4"].value = 2.5
+    shown = figure_png(fig)
+    widened = [k for k, ax in enumerate(fig.axes) if ax.get_ylim() != ylim[k]]
+    assert 3 in widened and whole == []
+    for k in widened:
+        values = np.concatenate([part[:, k] for part in (panel.result.T, panel.result.inertial, panel.result.h,
+                                                         panel.result.C, default.T)])
+        low, high = fig.axes[k].get_ylim()
+        assert (low < ylim[k][0] and low <= 1.5 * values.min()) or \
+            (high > ylim[k][1] and high >= 1.5 * values.max())
+    monkeypatch.setattr(FigureCanvasAgg, "draw", draw)
+    fresh = case_panels.render_response(panel.result, reference=default, xlim=xlim, ylim=ylim)[1][0]
+    assert shown == figure_png(fresh)
+
+
 def _titled(title, label, y):
     """A figure with a moving curve, title and legend below the axes (as the sizing panel draws them)."""
     fig = Figure(figsize=(3, 2.5), layout="constrained")

@@ -5,7 +5,7 @@ Three parts (STYLE.md point 7):
 * **compute** — :func:`case_response`, a pure function of plain numbers: it builds the case
   (:func:`ledlib.cases.paper_case`) and returns its arrays and statistics, or the error text
   when the changed arm cannot reach the route (unit-tested);
-* **plot** — :func:`render_response` draws them with :mod:`ledlib.viz.series`;
+* **plot** — :func:`render_response` draws them with :mod:`ledlib.ui.case_figures`;
 * **panel** — :func:`case_torque_panel` wires explicit sliders (``continuous_update=False``)
   to the two through :class:`ledlib.ui.panel.Panel`, which runs the callback once with the
   defaults, so a headless run (nbval, the tests) exercises it.
@@ -15,16 +15,13 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from matplotlib.figure import Figure
 
 from ..cases import CASE_TITLES, min_clearance, paper_case, tool_peaks, torque_stats
 from ..cases.metrics import Clearance, FieldsByKey, ToolPeaks, TorqueStats
 from ..errors import LedlibError
 from ..paper.arm import paper_arm, paper_arm_parameters
-from ..viz.series import plot_joint_series
 from ..workcell.cell import CASES
-from .canvas import set_moving
-from .limits import kept_limits, set_limits
+from .case_figures import draw_response, keep_limits, update_response_figure
 from .panel import Panel, slider
 
 
@@ -217,126 +214,8 @@ def render_response(response, reference=None, xlim=None, ylim=None):
     if response.error:
         return text, []
     fig = draw_response(response, reference)[0]
-    _keep_limits(fig.axes, response, reference, xlim, ylim)
+    keep_limits(fig.axes, response, reference, xlim, ylim)
     return text, [fig]
-
-
-def _parts(response):
-    return {"total T": response.T, "inertial D q̈": response.inertial, "velocity h": response.h,
-            "gravity C": response.C}
-
-
-def draw_response(response, reference=None):
-    """A new figure of a response (and a reference's total T, faint) and the artists that move.
-
-    The artists that follow the sliders (the curves, the locked span, the via-point marks and
-    names, and the legend above them) are the figure's moving artists
-    (:func:`ledlib.ui.canvas.set_moving`): a redraw that keeps the axes draws only them.
-
-    Parameters
-    ----------
-    response : CaseResponse
-        Not an error.
-    reference : CaseResponse, optional
-        Its T is drawn faintly ("default T"), behind everything that moves.
-
-    Returns
-    -------
-    fig : matplotlib.figure.Figure
-    artists : dict
-        For :func:`update_response_figure`: ``"lines"`` ((label, joint) → Line2D), the
-        via-point ``"via"`` markers and names per axis and the drawing's ``"shape"``.
-
-    Examples
-    --------
-    >>> fig, artists = draw_response(case_response("1", 8, 5, 3, 1.5, 0.4, 0.4, 0.35, 0.15))
-    >>> len(fig.axes), len(artists["lines"]), artists["shape"]
-    (4, 16, (False, 0, 9))
-    """
-    fig = Figure(figsize=(13, 3.2), layout="constrained")
-    axes = fig.subplots(1, response.T.shape[1])
-    drawn = reference is not None and not reference.error
-    if drawn:
-        for ax, column in zip(axes, reference.T.T, strict=True):
-            ax.plot(reference.t, column, color="0.55", lw=2.5, alpha=0.45, label="default T", zorder=1)
-    lines = plot_joint_series(axes, response.t, _parts(response), "torque (N·m)", spans=response.spans,
-                              via=response.via)
-    for ax in axes:  # fixed above the via points' names, not searched for at every draw
-        ax.set_title(ax.get_title(), fontsize=10, pad=12, y=1.0)
-    axes[0].get_legend().remove()  # beside the axes, where no curve can run under it
-    fig.legend(*axes[0].get_legend_handles_labels(), loc="outside right upper", fontsize=8)
-    for ax in axes[1:]:  # the via points' names once, over joint 1; their dotted lines run through all
-        for name in list(ax.texts):
-            name.remove()
-    data = list(lines.values())  # in the order drawn: total T under its parts
-    via = [([line for line in ax.get_lines()[int(drawn):] if line not in data], list(ax.texts))  # past the faint T
-           for ax in axes]
-    set_moving(fig, [*data, *(artist for ax, (marks, names) in zip(axes, via, strict=True)
-                              for artist in (*ax.patches, *marks, *names))])
-    return fig, {"lines": lines, "via": via, "shape": (drawn, len(response.spans), len(response.via[0]))}
-
-
-def _keep_limits(axes, response, reference, xlim, ylim):
-    """Set each axis's limits to the kept ones (:func:`_kept`); an axis already there is not touched (not stale)."""
-    shown = [*_parts(response).values(), *([reference.T] if reference is not None and not reference.error else [])]
-    low = np.min([np.min(values, axis=0) for values in shown], axis=0)
-    high = np.max([np.max(values, axis=0) for values in shown], axis=0)
-    times = [response.t, *([reference.t] if len(shown) > 4 else [])]
-    start, end = min(float(t[0]) for t in times), max(float(t[-1]) for t in times)
-    for k, ax in enumerate(axes):
-        if xlim is not None:
-            set_limits(ax, "x", kept_limits(tuple(xlim[k]), start, end))
-        if ylim is not None:
-            set_limits(ax, "y", kept_limits(tuple(ylim[k]), low[k], high[k]))
-
-
-def update_response_figure(fig, artists, response, reference=None, xlim=None, ylim=None):
-    """Redraw a :func:`render_response` figure for a new response in place (``set_data``).
-
-    The lines, the locked spans and the via-point markers move; the axes, titles, legend and
-    layout stay, and the limits change only where a curve leaves them, so the next PNG draws
-    only the moving artists (:mod:`ledlib.ui.canvas`). Only possible when the new drawing has
-    the same parts as the old (the reference shown or not, as many spans and via points).
-
-    Parameters
-    ----------
-    fig : matplotlib.figure.Figure
-    artists : dict
-        What :func:`draw_response` returned with ``fig``.
-    response, reference, xlim, ylim
-        As in :func:`render_response`.
-
-    Returns
-    -------
-    bool
-        True if ``fig`` now shows ``response``; False (``fig`` untouched) if it needs a new figure.
-
-    Examples
-    --------
-    >>> base = case_response("2", 8, 5, 3, 1.5, 0.4, 0.4, 0.35, 0.15)
-    >>> fig, artists = draw_response(base, None)
-    >>> slow = case_response("2", 8, 5, 3, 1.5, 0.4, 0.4, 0.35, 0.15, move_time_s=5.0)
-    >>> update_response_figure(fig, artists, slow), round(fig.axes[0].patches[0].get_width(), 6)
-    (True, 5.0)
-    >>> update_response_figure(fig, artists, slow, reference=base)  # the faint curve is new
-    False
-    """
-    drawn = reference is not None and not reference.error
-    if response.error or artists["shape"] != (drawn, len(response.spans), len(response.via[0])):
-        return False
-    parts = _parts(response)
-    for (label, joint), line in artists["lines"].items():
-        line.set_data(response.t, parts[label][:, joint - 1])
-    for ax, (marks, names) in zip(fig.axes, artists["via"], strict=True):
-        for rectangle, (start, end) in zip(ax.patches, response.spans, strict=True):
-            rectangle.set_x(start)
-            rectangle.set_width(end - start)
-        for line, time in zip(marks, response.via[0], strict=True):
-            line.set_xdata([time, time])
-        for name, time in zip(names, response.via[0][:len(names)], strict=True):  # names over joint 1 only
-            name.xy = name.xyann = (time, 1.0)  # the point and the text (an annotation's text is not at xy)
-    _keep_limits(fig.axes, response, reference, xlim, ylim)
-    return True
 
 
 def case_torque_panel(case, move_time_s=None):
@@ -384,9 +263,9 @@ def case_torque_panel(case, move_time_s=None):
             if not default:  # the defaults' figure sets the reference, its time axes and round torque limits
                 default.update(reference=response, xlim=[ax.get_xlim() for ax in axes],
                                ylim=[(math.inf, -math.inf)] * len(axes))  # kept nowhere: round around the curves
-                _keep_limits(axes, response, **default)
+                keep_limits(axes, response, **default)
                 default["ylim"] = [ax.get_ylim() for ax in axes]
-            _keep_limits(axes, response, **default)
+            keep_limits(axes, response, **default)
         return response_text(response), [drawn["fig"]]
 
     return Panel(controls, compute=lambda **values: case_response(case, **values), render=render,

@@ -101,9 +101,9 @@ def kept_limits(kept, low, high, margin=0.05, room=1.0):
         Fraction of the data's range added past each end before rounding; 0 for an axis whose
         ends are the data's own (a time axis from the start to the end of a cycle).
     room : float
-        A top that moves moves out to at least ``room`` times the data's (positive) top: room
-        for data that step up (a larger drive's catalog limits), so that the next step does not
-        widen the axis again.
+        A side that moves moves out to at least ``room`` times the data's end on that side (a
+        positive top, a negative bottom): room for data that step up (a larger drive's catalog
+        limits, a heavier payload's torques), so that the next step does not widen the axis again.
 
     Returns
     -------
@@ -124,14 +124,16 @@ def kept_limits(kept, low, high, margin=0.05, room=1.0):
     (0.0, 7.5)
     >>> kept_limits((math.inf, -math.inf), 0.0, 191.0, room=2.0), kept_limits((0.0, 500.0), 0.0, 408.0, room=2.0)
     ((-10.0, 500.0), (0.0, 500.0))
+    >>> kept_limits((-5.0, 5.0), -6.0, 4.0, room=1.5)   # the bottom moves, past 1.5 x -6
+    (-10.0, 5.0)
     """
     if not all(isinstance(v, numbers.Real) and math.isfinite(v) for v in (low, high)):
         raise LedlibError(f"kept_limits: the data's ends must be finite numbers, got {low!r} and {high!r}")
     lo, hi = kept
     span = (high - low) or abs(high) or 20.0  # a flat curve still gets an axis of some height
     pad = margin * span or (0.0 if high > low else 0.05 * span)
-    top = max(high + pad, room * high)
-    return (lo if lo <= low else round_limit(low - pad, up=False),
+    top, bottom = max(high + pad, room * high), min(low - pad, room * low)
+    return (lo if lo <= low else round_limit(bottom if math.isfinite(bottom) else low - pad, up=False),
             hi if high <= hi else round_limit(top if math.isfinite(top) else high + pad, up=True))
 
 
