@@ -278,7 +278,10 @@ def test_in_a_kernel_a_burst_of_changes_is_sized_once_with_its_last_value(monkey
     assert sized == [3.0]
     expected = sizing_response("aluminium_6061", 0.40, 0.35, payload_kg=3.0).table["peak_torque_Nm"]
     assert selection(app)["peak torque (N·m)"].tolist() == [float(f"{x:.3g}") for x in expected]
+    assert app.wait_for_downloads(120)   # written on a worker thread in a kernel
     assert app.progress.layout.visibility == "hidden"
+    written = pd.read_csv(io.StringIO(downloads(app)["selection.csv"][1]))
+    assert written["peak_torque_Nm"].tolist() == pytest.approx(expected.tolist(), rel=1e-5)  # 6 digits; the last value
 
 
 def test_in_a_kernel_a_change_after_a_quiet_spell_is_sized_at_once_and_the_rest_of_its_burst_once(monkeypatch):
@@ -300,6 +303,7 @@ def test_in_a_kernel_a_change_after_a_quiet_spell_is_sized_at_once_and_the_rest_
 
     asyncio.run(burst())
     assert sized == [1.0, 3.0]
+    assert app.wait_for_downloads(120)
     assert app.response.result.selections[1].motor == sizing_response(
         "aluminium_6061", 0.40, 0.35, payload_kg=3.0).result.selections[1].motor
 
@@ -315,3 +319,99 @@ def test_an_event_loop_that_is_not_a_kernels_sizes_at_once():
         return selection(app)["peak torque (N·m)"].iloc[1]
 
     assert asyncio.run(change()) > before + 10  # sized before the coroutine returned, not scheduled
+
+
+def test_in_a_kernel_the_next_change_is_drawn_while_the_last_ones_report_is_written(monkeypatch):
+    """A change's report is written on a worker thread (the first sizing's at once): a change meanwhile is sized
+    and drawn at once, and only the newest sizing's downloads reach the page (the older report is dropped)."""
+    import threading
+
+    import ledlib.ui.sizing_app
+    import ledlib.ui.sizing_downloads
+
+    monkeypatch.setattr(ledlib.ui.sizing_app, "in_kernel", lambda: True)
+    app = sizing_app()
+    assert "Download report (HTML)" in app.downloads.value   # the page starts complete
+    release, started, drawn_for = threading.Event(), threading.Event(), []
+
+    def held_report_figures(result):   # a change's report waits until the test lets it go on
+        drawn_for.append(result)
+        started.set()
+        assert release.wait(60)
+        yield from report_figures(result)
+
+    monkeypatch.setattr(ledlib.ui.sizing_downloads, "report_figures", held_report_figures)
+    payload = control(app, ipywidgets.FloatSlider, "payload")
+    payload.value = 2.0
+    assert started.wait(60) and "preparing the downloads" in app.downloads.value
+    payload.value = 3.0   # while the report of 2 kg is being written
+    expected = sizing_response("aluminium_6061", 0.40, 0.35, payload_kg=3.0)
+    assert selection(app)["gear"].tolist() == expected.table["gear"].tolist()  # sized and shown at once
+    assert "preparing the downloads" in app.downloads.value
+    release.set()
+    assert app.wait_for_downloads(120)
+    assert len(drawn_for) == 2 and drawn_for[1] is app.response.result   # 2 kg's report, dropped; then 3 kg's
+    written = pd.read_csv(io.StringIO(downloads(app)["selection.csv"][1]))
+    assert written["gear"].tolist() == expected.table["gear"].tolist()
+    assert app.progress.layout.visibility == "hidden"
+
+
+def test_the_download_writer_drops_what_is_not_the_newest_and_says_why_it_cannot_write(monkeypatch):
+    import threading
+
+    import ledlib.ui.sizing_downloads
+    from ledlib.ui.sizing_downloads import Downloads, DownloadWriter
+
+    values = dict(robot_file="data/robots/paper_arm.toml", catalog="data/actuators", material="steel", l2=0.40,
+                  l3=0.35, payload_kg=1.0, move_time_factor=1.0, safety=1.5)
+    result = sizing_response(**values).result
+    release, started = threading.Event(), threading.Event()
+
+    def held_report_figures(result):
+        started.set()
+        assert release.wait(60)
+        yield from report_figures(result)
+
+    monkeypatch.setattr(ledlib.ui.sizing_downloads, "report_figures", held_report_figures)
+    delivered = []
+    writer = DownloadWriter(delivered.append, background=lambda: True)
+    writer.submit(values, result)
+    assert started.wait(60)
+    writer.cancel()   # while it is written (e.g. the next change could not be sized): it must not reach the page
+    release.set()
+    assert writer.wait(120) and delivered == []
+    monkeypatch.setattr(ledlib.ui.sizing_downloads, "report_figures", report_figures)
+    writer.submit(dict(values, robot_file="data/robots/nope.toml"), result)   # the worker starts again
+    assert writer.wait(120) and len(delivered) == 1
+    assert delivered[0].startswith("the downloads could not be written: ") and "nope.toml" in delivered[0]
+    inline = DownloadWriter(delivered.append, background=lambda: False)
+    inline.submit(values, result)   # outside a kernel: written before submit returns
+    assert isinstance(delivered[-1], Downloads)
+
+
+def test_the_download_writer_writes_a_run_of_sizings_once_it_is_quiet(monkeypatch):
+    """Sizings submitted less than quiet_s apart: only the last is written, after quiet_s without a newer one."""
+    import time
+
+    import ledlib.ui.sizing_downloads
+    from ledlib.ui.sizing_downloads import DownloadWriter
+
+    values = dict(robot_file="data/robots/paper_arm.toml", catalog="data/actuators", material="steel", l2=0.40,
+                  l3=0.35, payload_kg=1.0, move_time_factor=1.0, safety=1.5)
+    results = [sizing_response(**dict(values, payload_kg=p)).result for p in (1.0, 2.0, 3.0)]
+    drawn = []
+
+    def recorded_report_figures(result):
+        drawn.append((result, time.monotonic()))
+        yield from report_figures(result)
+
+    monkeypatch.setattr(ledlib.ui.sizing_downloads, "report_figures", recorded_report_figures)
+    delivered = []
+    writer = DownloadWriter(delivered.append, background=lambda: True, quiet_s=0.4)
+    for result in results:
+        writer.submit(values, result)
+        last = time.monotonic()
+        time.sleep(0.1)
+    assert writer.wait(120)
+    assert [result for result, _ in drawn] == [results[-1]] and drawn[0][1] >= last + 0.4
+    assert len(delivered) == 1

@@ -6,19 +6,18 @@ torque–speed figure and two downloads: the selection as the CSV and the report
 ``python -m ledlib size --csv ... --report ...`` writes (the same writers, :mod:`ledlib.sizing.report`).
 
 Three parts (STYLE.md point 7): **compute** :func:`ledlib.ui.sizing_panels.sizing_response` (the
-panel's, given the chosen files); **render** :func:`selection_html`, :func:`figure_html`,
-:func:`downloads_html` (HTML text); **app** :class:`SizingApp` (explicit controls wired to both,
-run once with the defaults). Its HTML keeps fixed hooks for a browser test: ``table.ledlib-selection``,
-``div.ledlib-figure img``, ``a[download="selection.csv"]``, ``a[download="sizing-report.html"]`` and
-``div.ledlib-status`` (one line: the mass loop's state, or why nothing could be sized).
+panel's, given the chosen files); **render** :func:`selection_html`, :func:`figure_html` and the
+downloads (:mod:`ledlib.ui.sizing_downloads`, written off the critical path); **app**
+:class:`SizingApp` (explicit controls wired to both, run once with the defaults). Its HTML keeps
+fixed hooks for a browser test: ``table.ledlib-selection``, ``div.ledlib-figure img``,
+``a[download="selection.csv"]``, ``a[download="sizing-report.html"]`` and ``div.ledlib-status``
+(one line: the mass loop's state, or why nothing could be sized).
 """
 
 import asyncio
 import base64
 import html
-import io
 import math
-import shlex
 import time
 
 import ipywidgets
@@ -27,11 +26,12 @@ import numpy as np
 from ..errors import LedlibError
 from ..files import DATA_DIR, read_toml
 from ..sizing.checks import CHECKS
-from ..sizing.command import DEFAULT_CATALOG, DEFAULT_ROBOT, DEFAULT_WORKCELL, report_inputs, size_command
-from ..sizing.report import png_text, report_html, shown_path, write_csv
+from ..sizing.command import DEFAULT_CATALOG, DEFAULT_ROBOT
+from ..sizing.report import png_text, shown_path
 from . import canvas
 from .panel import in_kernel
-from .sizing_figures import OPERATING_POINTS_CAPTION, LiveSizingFigures, report_figures
+from .sizing_downloads import DownloadWriter, downloads_html
+from .sizing_figures import OPERATING_POINTS_CAPTION, LiveSizingFigures
 from .sizing_panels import sizing_controls, sizing_inputs, sizing_response
 
 _CHECK_NAMES = {key: what for key, what, _ in CHECKS}
@@ -140,28 +140,22 @@ def figure_html(figure, caption):
             f'{png_text(figure)}"><div>{html.escape(caption)}</div></div>')
 
 
-def downloads_html(csv_text, report_page):
-    """The two download links: the selection (CSV) and the report (HTML), as base64 ``data:`` URIs.
-
-    Examples
-    --------
-    >>> downloads_html("joint\\n1\\n", "<!DOCTYPE html>")  # doctest: +ELLIPSIS
-    '<div class="ledlib-downloads"><a download="selection.csv" href="data:text/csv;base64,am9pbnQKMQo=">...'
-    """
-    def uri(kind, text):
-        return f"data:{kind};base64,{base64.b64encode(text.encode('utf-8')).decode('ascii')}"
-
-    return (f'<div class="ledlib-downloads"><a download="selection.csv" href="{uri("text/csv", csv_text)}">'
-            f'Download selection (CSV)</a><a download="sizing-report.html" href="{uri("text/html", report_page)}">'
-            f'Download report (HTML)</a></div>')
+#: In a kernel, a change's downloads are written once the app has had no newer change for this long, s:
+#: a run of changes is sized and drawn without a report being written beside it.
+REPORT_QUIET_S = 1.0
 
 
 class SizingApp(ipywidgets.VBox):
     """The app: file choices and design controls above, the status line, selection, figure and downloads below.
 
-    Every change re-sizes (about a second, with a progress bar: sizing, the figure, the report)
-    and replaces the table, the figure and both downloads, in that order; a change of robot file
-    first sets the lengths and the material to the file's. Use :func:`sizing_app` to build one.
+    Every change re-sizes and replaces the table and the figure (a tenth of a second), then both
+    downloads (the report's figures: a second or two; a progress bar shows the step). In a
+    kernel a change's downloads are written on a worker thread once no newer change has come for
+    :data:`REPORT_QUIET_S` (the first sizing's at once: :class:`ledlib.ui.sizing_downloads.DownloadWriter`),
+    so the next change is sized and drawn without waiting for them, and only the newest sizing's
+    downloads reach the page. A change of
+    robot file first sets the lengths and the material to the file's. Use :func:`sizing_app` to
+    build one.
 
     Parameters
     ----------
@@ -185,13 +179,17 @@ class SizingApp(ipywidgets.VBox):
         What the downloads hold ("" when nothing could be sized).
     """
 
-    def __init__(self, controls, settle_s=0.3):
+    def __init__(self, controls, settle_s=0.05):
         self.controls = controls
         self.status, self.selection, self.figure, self.downloads, self.command = (ipywidgets.HTML() for _ in range(5))
         self.progress = ipywidgets.IntProgress(min=0, max=3, description="updating (step)",
                                                style={"description_width": "initial"})
         self.response, self.csv_text, self.report_page = None, "", ""
         self._live = {}   # (robot file, catalog) → its torque–speed figure, moved from one sizing to the next
+        # the first sizing's downloads are written at once: a page (or a saved notebook) starts complete
+        self._writer = DownloadWriter(self._deliver, background=lambda: self._shown and in_kernel(),
+                                      quiet_s=REPORT_QUIET_S)
+        self._shown = False
         self.settle_s, self._holding, self._pending, self._sized_at = settle_s, False, None, -math.inf
         files = ipywidgets.HBox([controls["robot_file"], controls["catalog"]])
         design = [controls[name] for name in controls if name not in ("robot_file", "catalog")]
@@ -209,6 +207,7 @@ class SizingApp(ipywidgets.VBox):
             if name != "robot_file":
                 control.observe(self._changed, names="value")
         self.refresh()
+        self._shown = True
 
     def values(self):
         """The controls' values, ``{name: value}``: :func:`sizing_response`'s arguments (units in the labels)."""
@@ -271,6 +270,7 @@ class SizingApp(ipywidgets.VBox):
     def _size(self):
         """:meth:`refresh`'s work: the table first, then the figure, then the downloads (the slowest)."""
         values = self.values()
+        self._writer.cancel()   # the downloads on the page, or being written, are an older sizing's
         self.downloads.value, self.command.value = "<i>preparing the downloads…</i>", ""
         self._step(0, "sizing")
         self.response = sizing_response(**values)
@@ -288,27 +288,22 @@ class SizingApp(ipywidgets.VBox):
         shown = base64.b64encode(canvas.figure_png(torque_speed)).decode("ascii")
         self.figure.value = figure_html(shown, OPERATING_POINTS_CAPTION)
         self._step(2, "writing the report")
-        self._write_downloads(values, result, report_figures(result))
+        self._writer.submit(values, result)   # in a kernel, on a worker thread: the next change need not wait
+
+    def _deliver(self, downloads):
+        """The downloads of the newest sizing (:class:`ledlib.ui.sizing_downloads.Downloads`), or why there are none."""
+        if isinstance(downloads, str):
+            self.csv_text = self.report_page = self.command.value = ""
+            self.downloads.value = f'<div class="ledlib-status" style="color:#b00">{html.escape(downloads)}</div>'
+        else:
+            self.csv_text, self.report_page = downloads.csv_text, downloads.report_page
+            self.downloads.value = downloads_html(self.csv_text, self.report_page)
+            self.command.value = downloads.command_html
         self.progress.layout.visibility = "hidden"
 
-    def _write_downloads(self, values, result, figures):
-        """The CSV and the report as ``python -m ledlib size`` writes them, their links, the command line."""
-        structure, catalog, _ = sizing_inputs(values["robot_file"], values["catalog"])
-        inputs = report_inputs(values["robot_file"], [c.cycle for c in result.cycle_requirements], DEFAULT_WORKCELL,
-                               values["catalog"], catalog, values["material"], values["payload_kg"], values["safety"])
-        line = size_command(values, structure.lengths_m)
-        if line is None:  # what the command line cannot set, stated in the report
-            inputs |= {"link lengths": f"l2 {values['l2']:g} m, l3 {values['l3']:g} m",
-                       "move time 7..9": f"{values['move_time_factor']:g} x the workcell's time law"}
-        self.csv_text = write_csv(result, io.StringIO()).getvalue()
-        self.report_page = report_html(result, figures, inputs)
-        self.downloads.value = downloads_html(self.csv_text, self.report_page)
-        words = " ".join(f'<span style="white-space:nowrap">{html.escape(shlex.quote(word))}</span>'
-                         for word in shlex.split(line or ""))  # wrapped between words only
-        self.command.value = (f'<p class="ledlib-help">The same CSV and report from the command line: <code>{words}'
-                              "</code></p>" if line else
-                              '<p class="ledlib-help">No command line writes these: <code>python -m ledlib size</code> '
-                              "has no option for link lengths or a move-time factor (the report lists them).</p>")
+    def wait_for_downloads(self, timeout_s=None):
+        """Block until the newest sizing's downloads are on the page; False if ``timeout_s`` (s) passed first."""
+        return self._writer.wait(timeout_s)
 
     def _set_status(self, line, warn):
         color = "#b00" if warn else "#060"

@@ -25,6 +25,8 @@ import time
 
 from lab_ui import RedrawTimer, press, readout
 
+from ledlib.ui.sizing_app import REPORT_QUIET_S
+
 APP = "09-sizing-app.ipynb"
 LOAD_TIMEOUT_S = 180  # voila runs the notebook (a sizing) before it sends the page
 LAYOUTS = [(1280, 800), (1920, 1080)]
@@ -124,6 +126,17 @@ def test_sizing_app_in_voila(voila_server, new_page, shots, redraw_samples, layo
     press(payload, "ArrowRight")  # one step: timed alone
     first = _wait_settled(page, before)
     timer.measure("keyboard", [src])
+    shown = first[1]
+    for pause_s in (None, 0.0, REPORT_QUIET_S + 0.4):   # a press, one as soon as its figure shows, and one while
+        if pause_s is not None:                         # the last one's report is being written (past the quiet)
+            time.sleep(pause_s)
+        press(payload, "ArrowRight")
+        page.wait_for_function("src => document.querySelector('.ledlib-figure img').src !== src", arg=shown,
+                               timeout=60_000)
+        if pause_s is not None:
+            assert timer.measure("keyboard", [shown]) is not None, f"no new figure timed after a {pause_s} s pause"
+        shown = _figure_src(page)
+    first = _wait_settled(page, first)   # the last one's table, figure and downloads
     press(payload, "ArrowRight", 4)
     after = _wait_settled(page, first)
     shots(page, "payload-raised")
