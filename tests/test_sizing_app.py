@@ -321,8 +321,21 @@ def test_an_event_loop_that_is_not_a_kernels_sizes_at_once():
     assert asyncio.run(change()) > before + 10  # sized before the coroutine returned, not scheduled
 
 
-def test_in_a_kernel_the_next_change_is_drawn_while_the_last_ones_report_is_written(monkeypatch):
-    """A change's report is written on a worker thread (the first sizing's at once): a change meanwhile is sized
+@pytest.fixture
+def reports_in_a_thread(monkeypatch):
+    """The background downloads written by a thread of this process, where a test can hold or watch them."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    import ledlib.ui.sizing_downloads
+
+    pool = ThreadPoolExecutor(1)
+    monkeypatch.setattr(ledlib.ui.sizing_downloads, "report_process", lambda: pool)
+    yield
+    pool.shutdown()
+
+
+def test_in_a_kernel_the_next_change_is_drawn_while_the_last_ones_report_is_written(monkeypatch, reports_in_a_thread):
+    """A change's report is written in the background (the first sizing's at once): a change meanwhile is sized
     and drawn at once, and only the newest sizing's downloads reach the page (the older report is dropped)."""
     import threading
 
@@ -356,7 +369,8 @@ def test_in_a_kernel_the_next_change_is_drawn_while_the_last_ones_report_is_writ
     assert app.progress.layout.visibility == "hidden"
 
 
-def test_the_download_writer_drops_what_is_not_the_newest_and_says_why_it_cannot_write(monkeypatch):
+def test_the_download_writer_drops_what_is_not_the_newest_and_says_why_it_cannot_write(monkeypatch,
+                                                                                      reports_in_a_thread):
     import threading
 
     import ledlib.ui.sizing_downloads
@@ -389,7 +403,7 @@ def test_the_download_writer_drops_what_is_not_the_newest_and_says_why_it_cannot
     assert isinstance(delivered[-1], Downloads)
 
 
-def test_the_download_writer_writes_a_run_of_sizings_once_it_is_quiet(monkeypatch):
+def test_the_download_writer_writes_a_run_of_sizings_once_it_is_quiet(monkeypatch, reports_in_a_thread):
     """Sizings submitted less than quiet_s apart: only the last is written, after quiet_s without a newer one."""
     import time
 
@@ -415,3 +429,21 @@ def test_the_download_writer_writes_a_run_of_sizings_once_it_is_quiet(monkeypatc
     assert writer.wait(120)
     assert [result for result, _ in drawn] == [results[-1]] and drawn[0][1] >= last + 0.4
     assert len(delivered) == 1
+
+
+def test_the_background_downloads_are_written_in_a_process_of_their_own_as_they_are_at_once():
+    """The default background: a spawned process (its own interpreter), whose downloads are the inline ones."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    from ledlib.ui.sizing_downloads import DownloadWriter, report_process, write_downloads
+
+    values = dict(robot_file="data/robots/paper_arm.toml", catalog="data/actuators", material="steel", l2=0.40,
+                  l3=0.35, payload_kg=2.0, move_time_factor=1.0, safety=1.5)
+    result = sizing_response(**values).result
+    delivered = []
+    writer = DownloadWriter(delivered.append, background=lambda: True)
+    writer.submit(values, result)
+    assert writer.wait(180) and len(delivered) == 1
+    assert delivered[0] == write_downloads(values, result)   # the same CSV, report and command line
+    assert isinstance(report_process(), ProcessPoolExecutor) and multiprocessing.active_children()

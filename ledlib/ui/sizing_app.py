@@ -141,7 +141,7 @@ def figure_html(figure, caption):
 
 
 #: In a kernel, a change's downloads are written once the app has had no newer change for this long, s:
-#: a run of changes is sized and drawn without a report being written beside it.
+#: a run of changes is sized and drawn without a report being written for each.
 REPORT_QUIET_S = 1.0
 
 
@@ -150,10 +150,10 @@ class SizingApp(ipywidgets.VBox):
 
     Every change re-sizes and replaces the table and the figure (a tenth of a second), then both
     downloads (the report's figures: a second or two; a progress bar shows the step). In a
-    kernel a change's downloads are written on a worker thread once no newer change has come for
-    :data:`REPORT_QUIET_S` (the first sizing's at once: :class:`ledlib.ui.sizing_downloads.DownloadWriter`),
-    so the next change is sized and drawn without waiting for them, and only the newest sizing's
-    downloads reach the page. A change of
+    kernel a change's downloads are written in a process of their own once no newer change has
+    come for :data:`REPORT_QUIET_S` (the first sizing's at once:
+    :class:`ledlib.ui.sizing_downloads.DownloadWriter`), so the next change is sized and drawn
+    without waiting for them, and only the newest sizing's downloads reach the page. A change of
     robot file first sets the lengths and the material to the file's. Use :func:`sizing_app` to
     build one.
 

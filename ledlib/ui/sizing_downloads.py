@@ -2,17 +2,21 @@
 
 :func:`write_downloads` writes what ``python -m ledlib size --csv ... --report ...`` writes for
 the app's values (the same writers, :mod:`ledlib.sizing.report`), and the command line that
-does; the report's four figures take most of a second or two. :class:`DownloadWriter` runs it
-for the app: at once outside a kernel, and in a kernel on a worker thread, so the app's next
-change is sized and drawn while the report of the last one is still being written. Only the
-newest sizing's downloads reach the page: a sizing that is no longer the newest is dropped
-between two figures, and one that waits is replaced by a newer one.
+does; the report's four figures take a second or two. :class:`DownloadWriter` runs it for the
+app: at once outside a kernel, and in a kernel in a process of its own (:func:`report_process`),
+so the app's next change is sized and drawn while the report of the last one is being written.
+Only the newest sizing's downloads reach the page: one that waits is replaced by a newer one,
+and one written when a newer one came is dropped.
 """
 
 import base64
+import concurrent.futures
+import concurrent.futures.process
+import functools
 import html
 import io
 import math
+import multiprocessing
 import shlex
 import threading
 import time
@@ -60,7 +64,7 @@ def downloads_html(csv_text, report_page):
             f'Download report (HTML)</a></div>')
 
 
-def write_downloads(values, result, wanted=lambda: True):
+def write_downloads(values, result):
     """The CSV, the report and the command line of a sizing, as ``python -m ledlib size`` writes them.
 
     Parameters
@@ -69,13 +73,10 @@ def write_downloads(values, result, wanted=lambda: True):
         The app's values: :func:`ledlib.ui.sizing_panels.sizing_response`'s arguments.
     result : ledlib.sizing.arm.SizingResult
         Their sizing.
-    wanted : callable
-        Asked before each of the report's figures is drawn; False stops the writing.
 
     Returns
     -------
-    Downloads or None
-        None if ``wanted()`` turned False.
+    Downloads
 
     Examples
     --------
@@ -85,8 +86,6 @@ def write_downloads(values, result, wanted=lambda: True):
     >>> written = write_downloads(values, sizing_response(**values).result)
     >>> written.csv_text.splitlines()[0][:22], "<code>" in written.command_html  # the command writes these
     ('joint,peak_torque_Nm,r', True)
-    >>> write_downloads(values, sizing_response(**values).result, wanted=lambda: False) is None
-    True
     """
     structure, catalog, _ = sizing_inputs(values["robot_file"], values["catalog"])
     inputs = report_inputs(values["robot_file"], [c.cycle for c in result.cycle_requirements], DEFAULT_WORKCELL,
@@ -95,11 +94,7 @@ def write_downloads(values, result, wanted=lambda: True):
     if line is None:  # what the command line cannot set, stated in the report
         inputs |= {"link lengths": f"l2 {values['l2']:g} m, l3 {values['l3']:g} m",
                    "move time 7..9": f"{values['move_time_factor']:g} x the workcell's time law"}
-    figures = []
-    for caption, figure in report_figures(result):
-        if not wanted():
-            return None
-        figures.append((caption, png_text(figure)))   # the PNG report_html would draw
+    figures = [(caption, png_text(figure)) for caption, figure in report_figures(result)]  # as report_html draws
     words = " ".join(f'<span style="white-space:nowrap">{html.escape(shlex.quote(word))}</span>'
                      for word in shlex.split(line or ""))  # wrapped between words only
     command = (f'<p class="ledlib-help">The same CSV and report from the command line: <code>{words}</code></p>'
@@ -109,40 +104,60 @@ def write_downloads(values, result, wanted=lambda: True):
     return Downloads(write_csv(result, io.StringIO()).getvalue(), report_html(result, figures, inputs), command)
 
 
+@functools.cache
+def report_process():
+    """The process that writes the app's downloads in the background: one per kernel, started when first asked.
+
+    A process of its own (spawned: a kernel's threads must not be forked) has an interpreter of
+    its own, so the report's drawing does not slow the app's next change; a thread would share
+    the interpreter's lock with it, and that change would take about twice as long.
+
+    Returns
+    -------
+    concurrent.futures.ProcessPoolExecutor
+        With one worker.
+    """
+    return concurrent.futures.ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("spawn"))
+
+
 class DownloadWriter:
-    """Writes the downloads of the newest sizing, on a worker thread when ``background()`` is true.
+    """Writes the downloads of the newest sizing, in the background when ``background()`` is true.
 
     :meth:`submit` hands over a sizing; ``deliver(downloads)`` gets its :class:`Downloads`, or
     ``deliver(message)`` (a str) when they cannot be written, unless a newer sizing was submitted
     or :meth:`cancel` called meanwhile. With ``background()`` false (outside a kernel) the
-    writing is done at once, in :meth:`submit`. In the background one worker writes one sizing
-    at a time, once ``quiet_s`` have passed without a newer one: a sizing submitted meanwhile
-    replaces it. So a run of changes is drawn without a report being written beside it (the
-    worker shares the interpreter: a change sized while it writes takes about twice as long).
+    writing is done at once, in :meth:`submit`. In the background a worker thread hands one
+    sizing at a time to ``executor()`` (:func:`report_process`), once ``quiet_s`` have passed
+    without a newer one: a sizing submitted meanwhile replaces it, and one written when a newer
+    one came is dropped.
 
     Parameters
     ----------
     deliver : callable
         Called with a :class:`Downloads` or a one-line str, on the worker thread in the background.
     background : callable
-        No arguments; True to write on a worker thread.
+        No arguments; True to write in the background.
     quiet_s : float
         In the background, the time without a newer sizing before one is written, s.
+    executor : callable, optional
+        No arguments; the :class:`concurrent.futures.Executor` that runs :func:`write_downloads`
+        in the background. :func:`report_process` (looked up when it is needed) by default.
 
     Examples
     --------
+    >>> from concurrent.futures import ThreadPoolExecutor
     >>> from ledlib.ui.sizing_panels import sizing_response
     >>> values = dict(robot_file="data/robots/paper_arm.toml", catalog="data/actuators", material="steel",
     ...               l2=0.40, l3=0.35, payload_kg=2.0, move_time_factor=1.0, safety=1.5)
-    >>> delivered = []
-    >>> writer = DownloadWriter(delivered.append, background=lambda: True)
+    >>> delivered, pool = [], ThreadPoolExecutor(1)
+    >>> writer = DownloadWriter(delivered.append, background=lambda: True, executor=lambda: pool)
     >>> writer.submit(values, sizing_response(**values).result)
     >>> writer.wait(60), type(delivered[0]).__name__
     (True, 'Downloads')
     """
 
-    def __init__(self, deliver, background, quiet_s=0.0):
-        self.deliver, self.background, self.quiet_s = deliver, background, quiet_s
+    def __init__(self, deliver, background, quiet_s=0.0, executor=None):
+        self.deliver, self.background, self.quiet_s, self.executor = deliver, background, quiet_s, executor
         self._state = threading.Condition()   # guards what follows; notified when it changes
         self._newest, self._waiting, self._worker, self._submitted_at = 0, None, None, -math.inf
 
@@ -165,7 +180,7 @@ class DownloadWriter:
                     self._worker.start()
                 self._state.notify_all()
                 return
-        self._write(job)
+        self._write(job, write_downloads)
 
     def wait(self, timeout_s=None):
         """Block until no sizing is being written or waits; False if ``timeout_s`` (s) passed first."""
@@ -184,23 +199,26 @@ class DownloadWriter:
                         self._worker = None
                         self._state.notify_all()
                         return
-                self._write(job)
+                self._write(job, self._in_the_background)
         finally:
             with self._state:
                 if self._worker is me:   # left by an error: the next submit starts a worker
                     self._worker = None
                 self._state.notify_all()
 
-    def _write(self, job):
+    def _in_the_background(self, values, result):
+        executor = (self.executor or report_process)()
+        return executor.submit(write_downloads, values, result).result()   # this thread waits, unlocked
+
+    def _write(self, job, write):
         number, values, result = job
-
-        def newest():
-            return number == self._newest
-
         try:
-            written = write_downloads(values, result, wanted=newest)
+            written = write(values, result)
         except LedlibError as err:
             written = f"the downloads could not be written: {err}"
+        except concurrent.futures.process.BrokenProcessPool:
+            report_process.cache_clear()   # the next sizing starts a new one
+            written = "the downloads could not be written: their process stopped (change a value to try again)"
         with self._state:   # delivered while held: a newer submit or a cancel cannot slip in between
-            if written is not None and newest():
+            if number == self._newest:
                 self.deliver(written)
