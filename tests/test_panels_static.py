@@ -19,7 +19,7 @@ from PIL import Image
 
 from ledlib import LedlibError
 from ledlib.cases import paper_case, torque_stats
-from ledlib.ui import canvas, case_panels, inertia_panels, kinematics_panels
+from ledlib.ui import canvas, case_figures, case_panels, inertia_panels, kinematics_panels
 from ledlib.ui import limits as axis_limits
 from ledlib.ui.canvas import figure_png, figures_png, set_moving
 from ledlib.ui.panel import Panel, slider, text_figure
@@ -169,7 +169,9 @@ def test_case_panel_widens_only_where_a_curve_leaves_the_default_limits(case_pan
             assert new_lo <= parts.min() and new_hi >= parts.max()  # everything in view
             assert new_lo == lo or parts.min() < lo  # a side moves only if a curve left it
             assert new_hi == hi or parts.max() > hi
-        assert _ylims(case_panel)[1][1] > default[1][1]  # joint 2 carries the payload: its top widened
+        widened = _ylims(case_panel)   # 3 kg at the tool triples joint 3's and 4's torques: their tops widen;
+        assert widened[2][1] > default[2][1] and widened[3][1] > default[3][1]   # joint 2's 58 N·m fits the
+        assert widened[1] == default[1] and r.stats.peak_Nm[1] > default[1][1] / case_figures.ROOM  # room left
     finally:
         case_panel.controls["payload_kg"].value = 0.0
     assert _ylims(case_panel) == default  # back at the defaults: the default figure again
@@ -278,8 +280,8 @@ def test_case_panel_redraw_draws_only_what_moves_while_the_axes_hold(control, st
 
 
 def test_case_panel_widens_an_axes_alone_with_room_for_the_next_steps(monkeypatch):
-    """A heavier tool link (m4 1.5 → 2.5 kg) leaves joint 4's torque axis: that axes alone is redrawn (the grid
-    is fixed), out to 1.5 times (ROOM) the torque past it, and the image is a new figure's at those limits."""
+    """A tool link three times as heavy (m4 1.5 → 4.5 kg) leaves joint 4's torque axis: that axes alone is redrawn
+    (the grid is fixed), out to 1.5 times (ROOM) the torque past it, and the image is a new figure's at those limits."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
 
     panel = case_panels.case_torque_panel("1")
@@ -290,7 +292,7 @@ def test_case_panel_widens_an_axes_alone_with_room_for_the_next_steps(monkeypatc
     whole = []
     draw = FigureCanvasAgg.draw
     monkeypatch.setattr(FigureCanvasAgg, "draw", lambda canvas: (whole.append(1), draw(canvas))[1])
-    panel.controls["m4"].value = 2.5
+    panel.controls["m4"].value = 4.5
     shown = figure_png(fig)
     widened = [k for k, ax in enumerate(fig.axes) if ax.get_ylim() != ylim[k]]
     assert 3 in widened and whole == []

@@ -7,7 +7,6 @@ curve leaves it (with room for the next steps), so a change redraws the curves, 
 axes alone (:mod:`ledlib.ui.canvas`).
 """
 
-import math
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -22,8 +21,9 @@ MARGINS_IN = (0.75, 1.55, 0.5, 0.42)
 #: Inches between the axes (the next one's tick labels and y label) and from an axes to its y label's right
 #: and x label's top (tick labels up to "−1000" fit).
 GAP_IN, LABELS_IN = 0.85, (0.47, 0.29)
-#: A torque axis that widens reaches at least this times the torque past it: the next steps of a
-#: slider (a heavier payload, link or a faster move) stay on it and redraw nothing but the curves.
+#: A torque axis reaches at least this times the torques it shows, the defaults' and a widened one's:
+#: the next steps of a slider (a heavier payload or link, a faster move) stay on it, and redraw
+#: nothing but the curves.
 ROOM = 1.5
 
 
@@ -93,8 +93,8 @@ def keep_limits(axes, response, reference, xlim, ylim):
 
     Each side stays unless a curve (of the response or the reference) leaves it
     (:func:`ledlib.ui.limits.kept_limits`); a torque side then moves out with :data:`ROOM`.
-    Torque limits kept nowhere (``(inf, -inf)``) become round limits around the curves, with
-    no room: the defaults' figure.
+    Torque limits kept nowhere (``(inf, -inf)``) become round limits with that room around the
+    curves: the defaults' figure, whose curves leave space for a heavier arm.
 
     Parameters
     ----------
@@ -124,7 +124,7 @@ def keep_limits(axes, response, reference, xlim, ylim):
             set_limits(ax, "x", kept_limits(tuple(xlim[k]), start, end))
         if ylim is not None:
             kept = tuple(ylim[k])
-            set_limits(ax, "y", kept_limits(kept, low[k], high[k], room=ROOM if math.isfinite(kept[0]) else 1.0))
+            set_limits(ax, "y", kept_limits(kept, low[k], high[k], room=ROOM))
 
 
 def update_response_figure(fig, artists, response, reference=None, xlim=None, ylim=None):

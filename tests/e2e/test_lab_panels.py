@@ -287,9 +287,9 @@ def test_case_panel(lab, lab_server, shots, request, redraw_samples, artifacts, 
     assert after["T2"] > before["T2"], f"peak T2 at l2 = {l2_before} m: {before['T2']}, at {readout(l2)} m: {after}"
     m4 = slider(panel, "m4")
     m4_before, before = readout(m4), after
-    text = _change(lab, panel, timer, "drag", lambda: drag(lab, m4, 0.25))   # the hand ~1 kg heavier: joints 3 and 4's
-    shots(lab, "m4-dragged")                                                 # torques leave their axes, which widen
-    assert readout(m4) > m4_before + 0.6
+    text = _change(lab, panel, timer, "drag", lambda: drag(lab, m4, 0.7))   # the hand ~2.8 kg heavier: joint 4's
+    shots(lab, "m4-dragged")                                                # torque leaves its axis, which widens
+    assert readout(m4) > m4_before + 2.0
     after = _peaks(text)
     assert after["T2"] > before["T2"] and after["T3"] > before["T3"], f"m4 {m4_before} -> {readout(m4)} kg: {after}"
     redraw_samples.extend(timer.samples)
