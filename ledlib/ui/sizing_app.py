@@ -288,7 +288,7 @@ class SizingApp(ipywidgets.VBox):
         shown = base64.b64encode(canvas.figure_png(torque_speed)).decode("ascii")
         self.figure.value = figure_html(shown, OPERATING_POINTS_CAPTION)
         self._step(2, "writing the report")
-        self._writer.submit(values, result)   # in a kernel, on a worker thread: the next change need not wait
+        self._writer.submit(values, result)   # in a kernel, in a process of its own: the next change need not wait
 
     def _deliver(self, downloads):
         """The downloads of the newest sizing (:class:`ledlib.ui.sizing_downloads.Downloads`), or why there are none."""
