@@ -27,6 +27,9 @@ from ledlib.ui.sizing_panels import sizing_response
 LINK = re.compile(r'<a download="(?P<name>[^"]+)" href="data:(?P<kind>[^;"]+);base64,(?P<data>[^"]+)">'
                   r'(?P<text>[^<]+)</a>')
 FIGURE = re.compile(r'<div class="ledlib-figure"><img [^>]*src="data:image/png;base64,(?P<png>[^"]+)"')
+#: The app's values (sizing_response's arguments) for the download writer's tests.
+APP_VALUES = dict(robot_file="data/robots/paper_arm.toml", catalog="data/actuators", material="steel", l2=0.40,
+                  l3=0.35, payload_kg=1.0, move_time_factor=1.0, safety=1.5)
 
 
 def widgets(root):
@@ -376,8 +379,7 @@ def test_the_download_writer_drops_what_is_not_the_newest_and_says_why_it_cannot
     import ledlib.ui.sizing_downloads
     from ledlib.ui.sizing_downloads import Downloads, DownloadWriter
 
-    values = dict(robot_file="data/robots/paper_arm.toml", catalog="data/actuators", material="steel", l2=0.40,
-                  l3=0.35, payload_kg=1.0, move_time_factor=1.0, safety=1.5)
+    values = dict(APP_VALUES)
     result = sizing_response(**values).result
     release, started = threading.Event(), threading.Event()
 
@@ -410,8 +412,7 @@ def test_the_download_writer_writes_a_run_of_sizings_once_it_is_quiet(monkeypatc
     import ledlib.ui.sizing_downloads
     from ledlib.ui.sizing_downloads import DownloadWriter
 
-    values = dict(robot_file="data/robots/paper_arm.toml", catalog="data/actuators", material="steel", l2=0.40,
-                  l3=0.35, payload_kg=1.0, move_time_factor=1.0, safety=1.5)
+    values = dict(APP_VALUES)
     results = [sizing_response(**dict(values, payload_kg=p)).result for p in (1.0, 2.0, 3.0)]
     drawn = []
 
@@ -438,8 +439,7 @@ def test_the_background_downloads_are_written_in_a_process_of_their_own_as_they_
 
     from ledlib.ui.sizing_downloads import DownloadWriter, report_process, write_downloads
 
-    values = dict(robot_file="data/robots/paper_arm.toml", catalog="data/actuators", material="steel", l2=0.40,
-                  l3=0.35, payload_kg=2.0, move_time_factor=1.0, safety=1.5)
+    values = dict(APP_VALUES, payload_kg=2.0)
     result = sizing_response(**values).result
     delivered = []
     writer = DownloadWriter(delivered.append, background=lambda: True)

@@ -7,7 +7,6 @@ from ..errors import LedlibError
 from ..paper.arm import paper_arm
 from ..viz.arm import draw_arm_pose, move_arm
 from .canvas import set_moving
-from .limits import set_limits
 from .panel import Panel, _figure, _title_at_top, slider
 
 
@@ -109,15 +108,11 @@ def reach_m(robot):
 
 
 def _fix_limits(arm, reach):
-    """±``reach`` (m) on every axis of a drawing (z from −reach too: the arm can point down).
-
-    What is already so is left alone (:func:`ledlib.ui.limits.set_limits`): the arm is then
-    drawn over the kept background.
-    """
+    """±``reach`` (m) on every axis of a new drawing (z from −reach too: the arm can point down)."""
     ax = arm.links.axes
     for axis in ("x", "y", "z") if arm.view == "3d" else ("x", "y"):
-        set_limits(ax, axis, (-1.05 * reach, 1.05 * reach))
-    if arm.view != "3d" and (ax.get_aspect(), ax.get_adjustable()) != (1.0, "box"):
+        getattr(ax, f"set_{axis}lim")(-1.05 * reach, 1.05 * reach)
+    if arm.view != "3d":
         ax.set_aspect("equal", adjustable="box")   # both limits fixed: the box keeps the scale true
 
 
