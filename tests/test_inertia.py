@@ -263,3 +263,12 @@ def test_is_symbolic():
     assert is_symbolic(x)
     assert is_symbolic([1.0, [2.0, x]])
     assert is_symbolic(sp.Matrix([1, x]))
+
+
+def test_a_rod_too_long_to_square_is_a_one_line_error_not_an_overflow():
+    """1e300 m squared overflows a float: the rod's inertia is inf, which the link refuses in one line."""
+    from ledlib import LedlibError, paper_arm
+
+    assert rod(1.0, 1e300)[1][1][1] == np.inf
+    with pytest.raises(LedlibError, match=r"paper_arm: link 2: field 'inertia': inf is not finite"):
+        paper_arm(lengths=(0.4, 1e300, 0.35, 0.15))

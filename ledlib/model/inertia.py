@@ -210,7 +210,7 @@ def rod(mass, length, axis="-x"):
     sign, index = _unit(axis)
     com = [0, 0, 0]
     com[index] = sign * length / 2
-    transverse = mass * length**2 / 12
+    transverse = mass * length * length / 12   # a float too large is inf (checked by the link), not OverflowError
     inertia = [[transverse if (i == j and i != index) else 0 for j in range(3)] for i in range(3)]
     return com, inertia
 
