@@ -221,6 +221,39 @@ def test_inertia_colour_limit_is_the_largest_entry_over_the_slider_box():
     assert inertia_panels.inertia_colour_limit(m, length) == pytest.approx(2.0 * 6.0**2 / 3)  # m l²/3 wins
 
 
+def _label_collisions(fig):
+    """Pairs of a figure's axis labels and tick labels (or a label and another axes) whose boxes overlap."""
+    figure_png(fig)
+    renderer = fig.canvas.get_renderer()
+    found = []
+    for k, ax in enumerate(fig.axes):
+        ticks = [t for t in (*ax.get_xticklabels(), *ax.get_yticklabels()) if t.get_visible() and t.get_text()]
+        for label in (ax.xaxis.label, ax.yaxis.label):
+            box = label.get_window_extent(renderer)
+            found += [(k, label.get_text(), t.get_text()) for t in ticks if box.overlaps(t.get_window_extent(renderer))]
+            found += [(k, label.get_text(), f"axes {j}") for j, other in enumerate(fig.axes)
+                      if other is not ax and box.overlaps(other.bbox)]
+    return found
+
+
+@pytest.mark.parametrize("case, values", [("2", {}), ("1", {"m4": 4.5, "payload_kg": 5.0, "move_time_s": 1.0}),
+                                          ("2", {"l2": 0.8, "l3": 0.8, "payload_kg": 5.0})])
+def test_case_panel_axis_labels_clear_their_tick_labels(case, values):
+    """Case II's defaults put "−1.25" on joint 4's axis, which reached into its y label once; the extremes too."""
+    panel = case_panels.case_torque_panel(case)
+    for name, value in values.items():
+        panel.controls[name].value = value
+    assert panel.result.error is None, panel.result.error
+    assert _label_collisions(panel.figures[0]) == []
+
+
+def test_sizing_panel_axis_labels_clear_their_tick_labels():
+    from ledlib.ui import sizing_panels
+
+    panel = sizing_panels.sizing_panel()
+    assert [_label_collisions(fig) for fig in panel.figures] == [[], []]
+
+
 # -- 3. the 7 → 9 peaks -----------------------------------------------------------------------
 @pytest.mark.parametrize("case", ["1", "2"])
 def test_case_panel_text_gives_the_peaks_over_7_to_9(case):
@@ -277,6 +310,26 @@ def test_case_panel_redraw_draws_only_what_moves_while_the_axes_hold(control, st
     assert [(ax.get_xlim(), ax.get_ylim()) for ax in fig.axes] == limits and full_draws == []
     fig.stale = True  # a whole drawing of the same state
     assert figure_png(fig) == quick and full_draws == [1]
+
+
+@pytest.mark.parametrize("control, step, moved", [("payload_kg", 0.1, False), ("move_time_s", 0.5, True)])
+def test_case_panel_via_names_are_pasted_back_until_the_via_points_move(control, step, moved, monkeypatch):
+    """The nine names over joint 1 are the costliest moving artists to draw: a change that keeps the via times
+    pastes their kept pixels, one that moves them draws them anew, and either image is a whole drawing's."""
+    from matplotlib.text import Annotation
+
+    panel = case_panels.case_torque_panel("1")
+    fig = panel.figures[0]
+    names = list(fig.axes[0].texts)
+    figure_png(fig)
+    drawn = []
+    draw = Annotation.draw
+    monkeypatch.setattr(Annotation, "draw", lambda self, renderer: (drawn.append(self), draw(self, renderer))[1])
+    panel.controls[control].value += step
+    quick = figure_png(fig)
+    assert len(names) == 9 and (set(drawn) == set(names)) == moved and (drawn == []) == (not moved)
+    fig.stale = True
+    assert figure_png(fig) == quick
 
 
 def test_case_panel_widens_an_axes_alone_with_room_for_the_next_steps(monkeypatch):

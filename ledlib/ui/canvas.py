@@ -236,7 +236,7 @@ def _draw_moving(canvas, moving, stamps):
         Artist → (look, pixels); None keeps nothing.
     """
     renderer = canvas.get_renderer()
-    looks = [_look(artist) for artist in moving]
+    looks = [_look(artist, renderer) for artist in moving]
     reach = [artist.get_clip_box() if artist.get_clip_on() else None
              for artist, look in zip(moving, looks, strict=True) if look is None and artist.get_visible()]
     if any(box is None for box in reach):
@@ -262,25 +262,36 @@ def _draw_moving(canvas, moving, stamps):
             stamps.pop(artist, None)
 
 
-def _look(artist):
+def _look(artist, renderer):
     """What the pixels of a visible moving text or legend depend on beyond the background; None for others.
 
     A text: its string, where it sits on the canvas, its colour, font, angle, alignment and
-    alpha (a text with a box patch, or an annotation's arrow, is not kept). A legend: where it
-    is anchored and the looks of its texts (its handles are copies, made with it).
+    alpha (a text with a box patch is not kept). An annotation without an arrow, drawn wherever
+    its point is (no annotation clip), is a text placed for ``renderer`` as its drawing places
+    it; others are not kept. A legend: where it is anchored and the looks of its texts (its handles
+    are copies, made with it).
 
+    >>> from matplotlib.backends.backend_agg import FigureCanvasAgg
     >>> from matplotlib.figure import Figure
     >>> ax = Figure().subplots()
-    >>> _look(ax.title)[0], _look(ax.plot([0, 1])[0])
-    ('', None)
+    >>> renderer = FigureCanvasAgg(ax.figure).get_renderer()
+    >>> name = ax.annotate("P", (0.5, 1.0), xycoords=("data", "axes fraction"))
+    >>> _look(ax.title, renderer)[0], _look(name, renderer)[0], _look(ax.plot([0, 1])[0], renderer)
+    ('', 'P', None)
     """
     from matplotlib.legend import Legend
-    from matplotlib.text import Text
+    from matplotlib.text import Annotation, Text
     if not artist.get_visible():
         return None
     if isinstance(artist, Legend):
         return ("legend", artist._loc, artist.get_bbox_to_anchor().bounds,
                 tuple(_text_look(text, placed=False) for text in artist.get_texts()))
+    if type(artist) is Annotation and artist.arrow_patch is None and artist.get_bbox_patch() is None:
+        clip = artist.get_annotation_clip()
+        if clip or (clip is None and artist.xycoords == "data"):
+            return None   # drawn only while its point is inside its axes: not kept
+        artist.update_positions(renderer)
+        return _text_look(artist)
     if type(artist) is Text and artist.get_bbox_patch() is None:
         return _text_look(artist)
     return None

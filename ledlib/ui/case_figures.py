@@ -17,10 +17,10 @@ from .limits import fixed_grid, kept_limits, set_limits
 from .panel import _axis_labels_at
 
 #: The figure's margins around its axes, inches (left, right: the legend, bottom, top: titles and via points).
-MARGINS_IN = (0.75, 1.55, 0.5, 0.42)
+MARGINS_IN = (0.85, 1.55, 0.5, 0.42)
 #: Inches between the axes (the next one's tick labels and y label) and from an axes to its y label's right
-#: and x label's top (tick labels up to "−1000" fit).
-GAP_IN, LABELS_IN = 0.85, (0.47, 0.29)
+#: and x label's top: 10-pt tick labels up to "−1000" (0.57 in with their tick and pad) fit.
+GAP_IN, LABELS_IN = 0.85, (0.6, 0.29)
 #: A torque axis reaches at least this times the torques it shows, the defaults' and a widened one's:
 #: the next steps of a slider (a heavier payload or link, a faster move) stay on it, and redraw
 #: nothing but the curves.
@@ -72,7 +72,7 @@ def draw_response(response, reference=None):
     lines = plot_joint_series(axes, response.t, _parts(response), "torque (N·m)", spans=response.spans,
                               via=response.via)
     for ax in axes:  # fixed above the via points' names, not searched for at every draw
-        ax.set_title(ax.get_title(), fontsize=10, pad=12, y=1.0)
+        ax.set_title(ax.get_title(), fontsize=10, pad=14, y=1.0)
         _axis_labels_at(ax, *LABELS_IN)
     axes[0].get_legend().remove()  # beside the axes, where no curve can run under it
     fig.legend(*axes[0].get_legend_handles_labels(), loc="upper left", fontsize=8,
@@ -172,6 +172,6 @@ def update_response_figure(fig, artists, response, reference=None, xlim=None, yl
         for line, time in zip(marks, response.via[0], strict=True):
             line.set_xdata([time, time])
         for name, time in zip(names, response.via[0][:len(names)], strict=True):  # names over joint 1 only
-            name.xy = name.xyann = (time, 1.0)  # the point and the text (an annotation's text is not at xy)
+            name.xy = (time, 1.0)  # its text follows, 2 pt above
     keep_limits(fig.axes, response, reference, xlim, ylim)
     return True

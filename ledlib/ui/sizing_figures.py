@@ -68,8 +68,9 @@ _KINDS = (_Kind(plot_operating_points, update_operating_points, operating_points
                 (0.75, 0.4, 1.3, 0.35)))
 #: Inches between the live panel's axes: their y labels, and legends a little wider than the axes.
 _GAP_IN = 0.85
-#: Inches from the live panel's axes to their y label's right and x label's top: tick labels up to "−1000" fit.
-_LABELS_IN = (0.47, 0.29)
+#: Inches from the live panel's axes to their y label's right and x label's top: its axes show magnitudes, and
+#: 10-pt tick labels up to "4000" (0.46 in with their tick and pad) fit.
+_LABELS_IN = (0.5, 0.29)
 
 
 def _joint_figures(result, live=False, kinds=_KINDS):

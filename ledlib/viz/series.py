@@ -54,7 +54,8 @@ def mark_points(ax, times, names):
     lines = []
     for time, name in zip(times, names, strict=True):
         lines.append(ax.axvline(time, color="0.6", lw=0.6, ls=":"))
-        ax.annotate(name, (time, 1.0), xycoords=("data", "axes fraction"), ha="center", va="bottom", fontsize=8)
+        ax.annotate(name, (time, 1.0), xycoords=("data", "axes fraction"), xytext=(0, 2), textcoords="offset points",
+                    ha="center", va="bottom", fontsize=8)   # 2 pt above the axes: clear of what is drawn in them
     return lines
 
 
@@ -150,7 +151,7 @@ def plot_joint_series(axes, t, series, ylabel, spans=(), via=None, joints=None, 
             lines[(label, joint)] = ax.plot(times, values[:, joint - 1], label=label, **style)[0]
         if via is not None:
             mark_points(ax, *via)
-        ax.set_title(titles[k] if titles else f"joint {joint}", fontsize=10, pad=12)
+        ax.set_title(titles[k] if titles else f"joint {joint}", fontsize=10, pad=14)
         ax.set_xlabel("t (s)")
         ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
@@ -215,7 +216,7 @@ def plot_pairs(axes, t, values, pairs, ylabel, spans=(), via=None, symbol="$D_{{
         _flat_axis(ax, series)
         if via is not None:
             mark_points(ax, *via)
-        ax.set_title(template.format(i=i, j=j), fontsize=11, pad=12)
+        ax.set_title(template.format(i=i, j=j), fontsize=11, pad=14)
         ax.set_xlabel("t (s)")
         ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
