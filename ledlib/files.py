@@ -5,6 +5,8 @@ working directory. Every reader names the file in its errors. Writing outputs wi
 what is there is :mod:`ledlib.outputs`.
 """
 
+import copy
+import functools
 import os
 import stat
 import tomllib
@@ -98,12 +100,18 @@ def read_toml(path):
     """
     text, path = read_text(path, "TOML")
     try:
-        return tomllib.loads(text), path
+        return copy.deepcopy(_parsed_toml(text)), path   # a copy: the caller may change it
     except tomllib.TOMLDecodeError as err:
         raise LedlibError(f"{path}: not valid TOML: {err}") from None
     except RecursionError:
         raise LedlibError(f"{path}: nested too deeply to read (arrays or tables inside each other "
                           f"hundreds of levels deep)") from None
+
+
+@functools.lru_cache(maxsize=16)
+def _parsed_toml(text):
+    """A TOML text parsed, kept for the next read of the same text (a panel rereads its arm at every change)."""
+    return tomllib.loads(text)
 
 
 #: The largest input file the commands read, bytes, by kind (the project's TOML files are a few kB).

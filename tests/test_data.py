@@ -52,6 +52,16 @@ def test_read_toml(tmp_path):
     assert doc == {"name": "x", "value": 1.5} and path == tmp_path / "robot.toml"
 
 
+def test_read_toml_gives_each_caller_its_own_document_and_follows_an_edited_file(tmp_path):
+    """Reads of the same text are parsed once: each still gets a document of its own, and a new text is read anew."""
+    file = write(tmp_path, 'name = "x"\n[link]\nmass = [1.0, 2.0]\n')
+    first, _ = read_toml(file)
+    first["link"]["mass"].append(3.0)
+    assert read_toml(file)[0] == {"name": "x", "link": {"mass": [1.0, 2.0]}}
+    file.write_text('name = "y"\n', encoding="utf-8")
+    assert read_toml(file)[0] == {"name": "y"}
+
+
 def test_load_the_paper_arm(paper):
     robot = load_robot(PAPER_FILE)
     assert robot.n == 4 and [link.joint for link in robot.links] == ["revolute"] * 4

@@ -482,3 +482,15 @@ def test_both_methods_agree_on_opt_out_bodies(mass):
     le = robot.inverse_dynamics(q, qd, qdd)
     ne = robot.inverse_dynamics(q, qd, qdd, method="newton-euler")
     assert np.allclose(le, ne, rtol=1e-12, atol=1e-12 * np.abs(le).max())
+
+
+@pytest.mark.parametrize("robot", [paper_arm(), paper_arm(frozen=False), polar_arm()])
+def test_coefficients_at_once_are_the_three_methods_exactly(robot):
+    """One evaluation of the frames and U_ij for D, h and C gives the numbers of the three methods, in blocks too."""
+    rng = np.random.default_rng(7)
+    q, qd = rng.uniform(-2, 2, (5000, robot.n)), rng.uniform(-3, 3, (5000, robot.n))   # more than one block
+    D, h, C = robot.coefficients(q, qd)
+    assert np.array_equal(D, robot.inertia_matrix(q)) and np.array_equal(h, robot.velocity_terms(q, qd))
+    assert np.array_equal(C, robot.gravity_terms(q))
+    one = robot.coefficients(q[0], qd[0])
+    assert [x.shape for x in one] == [(robot.n, robot.n), (robot.n,), (robot.n,)]

@@ -248,9 +248,7 @@ def build_case(case, robot=None, workcell=None, move_time_s=None):
                 f"{np.degrees(q[locked][-1]).round(2).tolist()} deg, not the all-joint posture "
                 f"{np.degrees(q_free).round(2).tolist()} deg: put the release point at the same distance "
                 f"from the joint-1 axis as the lock point {names[first]!r}")
-    D = robot.inertia_matrix(q)
-    h = robot.velocity_terms(q, qd)
-    C = robot.gravity_terms(q)
+    D, h, C = robot.coefficients(q, qd)
     T = np.einsum("nij,nj->ni", D, qdd) + h + C
     link_clearance = clearance(robot.fkine(q), workcell.link_radii_m, workcell.obstacle)
     held = robot.locked_joints

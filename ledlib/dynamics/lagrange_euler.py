@@ -142,10 +142,21 @@ def gravity_terms(chain, q):
     return _gravity(chain, u_matrices(chain, q))
 
 
-def inverse_dynamics(chain, q, qd, qdd):
-    """T = D q̈ + h + C: (N, n), N·m (paper eq 4), from one evaluation of the frames and U_ij."""
+def coefficients(chain, q, qd):
+    """D, h and C side by side from one evaluation of the frames and U_ij: (N, n, n + 2).
+
+    ``[..., :n]`` is D (kg·m²), ``[..., n]`` h and ``[..., n + 1]`` C (N·m): one array, so the
+    kernel runs in blocks like the others (:meth:`ledlib.dynamics.chain.NumericChain.in_blocks`).
+    """
     T, delta = joint_operators(chain, chain.frames(q))
     U = _u_from(T, delta)
     UJ = U @ chain.J[None, :, None]
-    D = _trace_products(U, UJ)
-    return (D @ qdd[:, :, None])[..., 0] + _velocity_terms(T, delta, UJ, qd) + _gravity(chain, U)
+    return np.concatenate([_trace_products(U, UJ), _velocity_terms(T, delta, UJ, qd)[..., None],
+                           _gravity(chain, U)[..., None]], axis=2)
+
+
+def inverse_dynamics(chain, q, qd, qdd):
+    """T = D q̈ + h + C: (N, n), N·m (paper eq 4), from one evaluation of the frames and U_ij."""
+    n = chain.n
+    terms = coefficients(chain, q, qd)
+    return (terms[..., :n] @ qdd[:, :, None])[..., 0] + terms[..., n] + terms[..., n + 1]

@@ -189,6 +189,38 @@ class Manipulator(ModelChanges, Immutable):
         """
         return self._apply(lagrange_euler.gravity_terms, q)
 
+    def coefficients(self, q, qd):
+        """D(q), h(q, q̇) and C(q) at once, from one evaluation of the frames and U_ij.
+
+        The three coefficient methods above each evaluate the frames and the U_ij; a table of
+        all three (a case's CSV, a simulation step) needs them once.
+
+        Parameters
+        ----------
+        q, qd : array_like, (n,) or (N, n)
+            rad, rad/s (m, m/s for prismatic joints).
+
+        Returns
+        -------
+        D : numpy.ndarray, (n, n) or (N, n, n)
+            As :meth:`inertia_matrix`.
+        h, C : numpy.ndarray, (n,) or (N, n)
+            As :meth:`velocity_terms` and :meth:`gravity_terms`.
+
+        Examples
+        --------
+        >>> from ledlib import paper_arm
+        >>> robot = paper_arm()
+        >>> q, qd = [0.1, 0.2, 0.3, 0.4], [1, -1, 0.5, 2]
+        >>> D, h, C = robot.coefficients(q, qd)
+        >>> bool(np.allclose(D, robot.inertia_matrix(q)) and np.allclose(h, robot.velocity_terms(q, qd))
+        ...      and np.allclose(C, robot.gravity_terms(q)))
+        True
+        """
+        terms = self._apply(lagrange_euler.coefficients, q, qd)
+        n = terms.shape[-2]
+        return terms[..., :n], terms[..., n], terms[..., n + 1]
+
     def u_matrices(self, q):
         """U_ij = ∂T_0^i/∂q_j for the moving links, paper eqs 11–15.
 
