@@ -10,6 +10,7 @@ axes alone (:mod:`ledlib.ui.canvas`).
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
 from ..viz.series import plot_joint_series
 from .canvas import set_moving
@@ -21,6 +22,9 @@ MARGINS_IN = (0.85, 1.55, 0.5, 0.42)
 #: Inches between the axes (the next one's tick labels and y label) and from an axes to its y label's right
 #: and x label's top: 10-pt tick labels up to "−1000" (0.57 in with their tick and pad) fit.
 GAP_IN, LABELS_IN = 0.85, (0.6, 0.29)
+#: At most this many intervals between a torque axis's ticks (matplotlib's choice here is 7 to 9): ticks and
+#: their labels are most of what redrawing a widened axes costs, and 4 to 6 ticks read as well.
+TORQUE_TICKS = 5
 #: A torque axis reaches at least this times the torques it shows, the defaults' and a widened one's:
 #: the next steps of a slider (a heavier payload or link, a faster move) stay on it, and redraw
 #: nothing but the curves.
@@ -74,6 +78,7 @@ def draw_response(response, reference=None):
     for ax in axes:  # fixed above the via points' names, not searched for at every draw
         ax.set_title(ax.get_title(), fontsize=10, pad=14, y=1.0)
         _axis_labels_at(ax, *LABELS_IN)
+        ax.yaxis.set_major_locator(MaxNLocator(nbins=TORQUE_TICKS, steps=[1, 2, 2.5, 5, 10]))
     axes[0].get_legend().remove()  # beside the axes, where no curve can run under it
     fig.legend(*axes[0].get_legend_handles_labels(), loc="upper left", fontsize=8,
                bbox_to_anchor=(1 - (MARGINS_IN[1] - 0.1) / fig.get_figwidth(), 1 - MARGINS_IN[3] / fig.get_figheight()))
