@@ -14,23 +14,30 @@ WIDGET_AS_TEXT = re.compile(r"(VBox|HBox|Panel|FloatSlider|Dropdown|Output|Toggl
 ERROR_TEXT = re.compile(r"Traceback \(most recent call last\)")
 NUMBER = r"-?\d+(?:\.\d+)?(?:e[-+]?\d+)?"
 
-# In the page: record input events and every change of the figures (the ``<img>`` sources) under an element.
+#: In the page: a figure's identity, its ``src``'s length and 32-bit FNV-1a hash. Polls and the observer below
+#: move these few bytes, not every figure's ~150 kB of base64 (polled every 0.1 s, that copying competed with the
+#: kernel for the machine's two cores while it drew the very redraw being timed).
+_SIGNATURE = ("s => { let h = 0x811c9dc5; for (let i = 0; i < s.length; i++) { h ^= s.charCodeAt(i);"
+              " h = Math.imul(h, 0x01000193); } return s.length + ':' + (h >>> 0).toString(16); }")
+
+# In the page: record input events and every change of the figures (their signatures) under an element.
 _WATCH = """(out, selector) => {
-  const signature = () => Array.from(out.querySelectorAll(selector)).map(i => i.getAttribute('src') || '');
+  const hash = __SIGNATURE__;
+  const signature = () => Array.from(out.querySelectorAll(selector)).map(i => hash(i.getAttribute('src') || ''));
   const log = {events: [], changes: []};
   let last = signature().join('|');
   new MutationObserver(() => {
     const now = performance.now(), srcs = signature(), joined = srcs.join('|');
     if (joined !== last) {
       last = joined;
-      log.changes.push({t: now, srcs: srcs.map(s => s.length + ':' + s.slice(-64))});
+      log.changes.push({t: now, srcs});
     }
   }).observe(out, {subtree: true, childList: true, attributes: true, attributeFilter: ['src']});
   for (const type of ['keydown', 'pointerup']) {
     document.addEventListener(type, e => log.events.push({t: e.timeStamp, type}), true);
   }
   window.__ledlibRedraw = log;
-}"""
+}""".replace("__SIGNATURE__", _SIGNATURE)
 
 
 def lab_url(server, path, workspace):
@@ -115,8 +122,13 @@ def panel_text(panel):
 
 
 def panel_images(panel):
-    """The ``src`` of every figure ``<img>`` in the panel's Output widget."""
-    return [img.get_attribute("src") for img in panel.locator(".widget-output img").all()]
+    """The signature (:data:`_SIGNATURE`) of every figure ``<img>``'s ``src`` in the panel's Output widget."""
+    return image_signatures(panel.locator(".widget-output img"))
+
+
+def image_signatures(images):
+    """The signatures (:data:`_SIGNATURE`) of the ``src`` of the ``<img>`` elements a locator finds."""
+    return images.evaluate_all(f"imgs => imgs.map(i => ({_SIGNATURE})(i.getAttribute('src') || ''))")
 
 
 def slider(panel, label):
@@ -183,8 +195,9 @@ class RedrawTimer:
 
     ``start(element, selector)`` installs the observer on the figures ``selector`` finds under
     ``element`` (a panel's Output by default); after an action and the wait for its result,
-    ``measure(kind, images_before)`` takes the last input event and the first moment the page
-    again shows as many figures as before, all new, and records the seconds between.
+    ``measure(kind, images_before)`` (their signatures, :func:`panel_images`) takes the last input
+    event and the first moment the page again shows as many figures as before, all new, and records
+    the seconds between.
     """
 
     def __init__(self, page, notebook):
@@ -198,7 +211,7 @@ class RedrawTimer:
         log = self.page.evaluate("() => { const l = window.__ledlibRedraw; const c = JSON.parse(JSON.stringify(l));"
                                  " l.events.length = 0; l.changes.length = 0; return c; }")
         inputs = [e["t"] for e in log["events"] if e["type"] == ("pointerup" if kind == "drag" else "keydown")]
-        old = {f"{len(src)}:{src[-64:]}" for src in images_before}
+        old = set(images_before)
         done = [c["t"] for c in log["changes"]
                 if inputs and c["t"] > inputs[-1] and len(c["srcs"]) == len(images_before)
                 and not old & set(c["srcs"])]

@@ -23,7 +23,7 @@ import io
 import re
 import time
 
-from lab_ui import RedrawTimer, press, readout
+from lab_ui import RedrawTimer, image_signatures, press, readout
 
 from ledlib.ui.sizing_app import REPORT_QUIET_S
 
@@ -57,6 +57,11 @@ def _figure_src(page):
     return page.locator(".ledlib-figure img").first.get_attribute("src")
 
 
+def _figure(page):
+    """The figure's signature (lab_ui's ``image_signatures``): what polling compares, a few bytes."""
+    return image_signatures(page.locator(".ledlib-figure img").first)[0]
+
+
 def _ready(page):
     """True when the app shows a table, a figure and both download links."""
     return (page.locator("table.ledlib-selection tbody tr").count() > 0 and page.locator(".ledlib-figure img").count()
@@ -67,7 +72,7 @@ def _wait_settled(page, before, timeout_s=120, settle_s=2.0):
     """Wait until the table and the figure differ from ``before`` and the page stays put for ``settle_s``."""
     deadline, seen, since = time.monotonic() + timeout_s, None, None
     while time.monotonic() < deadline:
-        now = (_table(page), _figure_src(page)) if _ready(page) else None
+        now = (_table(page), _figure(page)) if _ready(page) else None
         if now is not None and now[0] != before[0] and now[1] != before[1]:
             if now != seen:
                 seen, since = now, time.monotonic()
@@ -121,12 +126,12 @@ def test_sizing_app_in_voila(voila_server, new_page, shots, redraw_samples, layo
     timer = RedrawTimer(page, APP + " (voila)")
     timer.start(page.locator("body"), ".ledlib-figure img")
     peak = _column(headings, "peak torque")
-    before = (_table(page), src)
+    before = (_table(page), _figure(page))
     payload0 = readout(payload)
     press(payload, "ArrowRight")  # one step: timed alone
     first = _wait_settled(page, before)
-    timer.measure("keyboard", [src])
-    shown = first[1]
+    timer.measure("keyboard", [before[1]])
+    shown, signature = _figure_src(page), first[1]
     for pause_s in (None, 0.0, REPORT_QUIET_S + 0.4):   # a press, one as soon as its figure shows, and one while
         if pause_s is not None:                         # the last one's report is being written (past the quiet)
             time.sleep(pause_s)
@@ -134,8 +139,8 @@ def test_sizing_app_in_voila(voila_server, new_page, shots, redraw_samples, layo
         page.wait_for_function("src => document.querySelector('.ledlib-figure img').src !== src", arg=shown,
                                timeout=60_000)
         if pause_s is not None:
-            assert timer.measure("keyboard", [shown]) is not None, f"no new figure timed after a {pause_s} s pause"
-        shown = _figure_src(page)
+            assert timer.measure("keyboard", [signature]) is not None, f"no new figure timed after a {pause_s} s pause"
+        shown, signature = _figure_src(page), _figure(page)
     first = _wait_settled(page, first)   # the last one's table, figure and downloads
     press(payload, "ArrowRight", 4)
     after = _wait_settled(page, first)
