@@ -391,3 +391,26 @@ def test_unknown_case_in_the_widget_is_a_ledlib_error():
         case_response("3", 8, 5, 3, 1.5, 0.4, 0.4, 0.35, 0.15)
     with pytest.raises(LedlibError, match="unknown case '3'"):
         case_torque_panel("3")
+
+
+@pytest.mark.filterwarnings("error")   # no overflow on the way: T² of a 1e300 N·m torque is not finite
+def test_an_absurd_payload_gives_torques_linear_in_it_printed_short():
+    """A 1e300 kg payload is valid: every torque is linear in it, the peaks and RMS are its multiples, and the
+    summary, the panel's text and the held torques print three significant digits, not 300."""
+    from ledlib.cases import paper_case
+    from ledlib.ui.case_panels import case_response, response_text
+
+    huge, unit, none = (paper_case("2", payload=p) for p in (1e300, 1.0, 0.0))
+    per_kg = unit.T - none.T   # the torque of 1 kg at the tool point, N·m/kg
+    stats, expected = torque_stats(huge), torque_stats(dataclasses.replace(none, T=per_kg))
+    assert np.allclose(stats.peak_Nm / 1e300, expected.peak_Nm, rtol=1e-9)
+    assert np.allclose(stats.rms_Nm / 1e300, expected.rms_Nm, rtol=1e-9)
+    holding = 1e300 * np.abs(per_kg[none.locked, 1]).max()
+    text = summary(huge)
+    assert f"T2 {1e300 * expected.peak_Nm[1]:.3g} at" in text, text
+    assert f"peak holding torque {holding:.3g} N·m" in text and max(map(len, text.splitlines())) < 200, text
+    case_1 = [paper_case("1", payload=p) for p in (1.0, 0.0)]
+    peak_per_kg = torque_stats(dataclasses.replace(case_1[1], T=case_1[0].T - case_1[1].T)).peak_Nm
+    panel_text = response_text(case_response("1", 8, 5, 3, 1.5, 0.4, 0.4, 0.35, 0.15, payload_kg=1e300))
+    assert f"T2 {1e300 * peak_per_kg[1]:.3g}" in panel_text, panel_text
+    assert max(map(len, panel_text.splitlines())) < 120, panel_text

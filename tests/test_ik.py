@@ -68,6 +68,13 @@ def test_unreachable_point_is_named_too_far():
         solve_oriented(ROBOT, [0.9, 0.0, 0.1], -np.pi / 2, names="point 5")
 
 
+def test_an_absurd_link_length_is_named_in_three_digits():
+    """With a 1e150 m forearm every point is too near; the message gives its lengths short, not 150 digits."""
+    robot = paper_arm(lengths=(0.4, 0.4, 1e150, 0.15))
+    with pytest.raises(LedlibError, match=r"too near: 0\.\d{4} m < 1e\+150 m$"):
+        solve_oriented(robot, [0.5, 0.0, 0.1], -np.pi / 2, names="point 5")
+
+
 def test_unreachable_sample_in_batch_is_named_too_near():
     p = np.array([[0.5, 0, 0.1], [0.5, 0, 0.1], [0.15, 0.0, 0.42]])
     with pytest.raises(LedlibError, match=r"sample 2 at .* too near"):

@@ -109,8 +109,10 @@ def torque_stats(table, span=None):
         raise LedlibError(f"torque_stats: span {span!r} holds fewer than two samples")
     duration = float(t[-1] - t[0])
     peak_index = np.argmax(np.abs(T), axis=0)
-    return TorqueStats(duration_s=duration, peak_Nm=np.abs(T).max(axis=0), peak_t_s=t[peak_index],
-                       rms_Nm=np.sqrt(np.trapezoid(T**2, t, axis=0) / duration),
+    peak = np.abs(T).max(axis=0)
+    scale = np.where(peak > 0, peak, 1.0)   # T / peak squared: a huge torque's own square would overflow
+    return TorqueStats(duration_s=duration, peak_Nm=peak, peak_t_s=t[peak_index],
+                       rms_Nm=scale * np.sqrt(np.trapezoid((T / scale) ** 2, t, axis=0) / duration),
                        energy_J=np.trapezoid(np.abs(T * qd), t, axis=0))
 
 

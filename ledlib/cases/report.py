@@ -4,6 +4,7 @@
 
 import numpy as np
 
+from ..amounts import amount
 from .metrics import describe_nearest, min_clearance, tool_peaks, torque_stats
 from .table import CASE_TITLES, csv_columns
 
@@ -28,20 +29,20 @@ def summary(table):
     lines = [f"{CASE_TITLES[table.case]}: route {'-'.join(table.route)}, {len(table.t)} samples, "
              f"duration {stats.duration_s:.2f} s"]
     lines.append("peak |T| (N·m): " + ", ".join(
-        f"T{j + 1} {stats.peak_Nm[j]:.1f} at {stats.peak_t_s[j]:.2f} s" for j in range(table.n)))
+        f"T{j + 1} {amount(stats.peak_Nm[j])} at {stats.peak_t_s[j]:.2f} s" for j in range(table.n)))
     part = torque_stats(table, "case")  # where the cases differ: the whole-route peaks are shared
     first, last = (table.route[int(np.argmin(np.abs(table.starts - t)))] for t in table.case_span)
     lines.append(f"peak |T| from {first} to {last} (N·m): " + ", ".join(
-        f"T{j + 1} {part.peak_Nm[j]:.1f}" for j in range(table.n)))
+        f"T{j + 1} {amount(part.peak_Nm[j])}" for j in range(table.n)))
     lines.append(f"tool: peak speed {tool.speed_m_s:.3f} m/s at {tool.speed_t_s:.2f} s, peak acceleration "
                  f"{tool.acceleration_m_s2:.3f} m/s² at {tool.acceleration_t_s:.2f} s (workcell limits "
                  f"{law.max_speed_m_s:g} m/s, {law.max_acceleration_m_s2:g} m/s², segments >= {law.min_segment_s:g} s)")
     lines += [f"WARNING: {text}" for text in tool.warnings]
     if table.held_joints:
         rows = table.span_rows()
-        held = [f"T{j} {np.abs(T).max():.3f} ({np.abs(T[rows]).max():.3f} from {first} to {last}) at q{j} = "
-                f"{np.degrees(at):.1f} deg" for j, T, at in zip(table.held_joints, table.T_held.T, table.q_held,
-                                                                strict=True)]
+        held = [f"T{j} {amount(np.abs(T).max(), 3)} ({amount(np.abs(T[rows]).max(), 3)} from {first} to {last}) "
+                f"at q{j} = {np.degrees(at):.1f} deg"
+                for j, T, at in zip(table.held_joints, table.T_held.T, table.q_held, strict=True)]
         lines.append("frozen joints hold, peak |T| (N·m): " + "; ".join(held))
     verdict = "COLLISION" if where.clearance_m < 0 else "clear"
     lines.append(f"minimum clearance {where.clearance_m * 1000:.1f} mm ({verdict}) at t = {where.t_s:.2f} s, "
@@ -50,7 +51,7 @@ def summary(table):
         t_locked = table.t[table.locked]
         lines.append(f"joint 2 locked from {t_locked[0]:.2f} s to {t_locked[-1]:.2f} s at "
                      f"q2 = {np.degrees(table.q[table.locked, 1][0]):.2f} deg; peak holding torque "
-                     f"{np.abs(table.T[table.locked, 1]).max():.1f} N·m")
+                     f"{amount(np.abs(table.T[table.locked, 1]).max())} N·m")
     return "\n".join(lines)
 
 

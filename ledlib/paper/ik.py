@@ -26,6 +26,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..amounts import amount
 from ..errors import LedlibError
 from ..validate import real_number, sample_array
 
@@ -103,8 +104,8 @@ def _planar_2r(u, v, la, lb, sign, names, where, p, solver):
     if bad.size:
         k = int(bad[0])
         dist = float(np.sqrt(dist2[k]))
-        why = (f"too far: {dist:.4f} m > {la + lb:.4f} m" if cos_rel[k] > 0
-               else f"too near: {dist:.4f} m < {abs(la - lb):.4f} m")
+        why = (f"too far: {amount(dist, 4)} m > {amount(la + lb, 4)} m" if cos_rel[k] > 0
+               else f"too near: {amount(dist, 4)} m < {amount(abs(la - lb), 4)} m")
         x, y, z = p[k]
         more = f" ({bad.size} samples out of reach)" if bad.size > 1 else ""
         raise LedlibError(f"{where}: {_sample_name(names, k, len(p))} at ({x:.4f}, {y:.4f}, {z:.4f}) m "

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..amounts import amount
 from .checks import CHECK_KEYS, CHECKS, evaluate, feasible
 from .duty import joint_requirements, time_weights, transmitted_torque
 
@@ -259,11 +260,6 @@ def describe(load, pairs, p, rules, joint, housing_kg):
                           tightest_check=tight.key, checks=tuple(checks))
 
 
-def _amount(value):
-    """A figure of a message: one decimal, or three significant digits from a million up (not 300 digits)."""
-    return f"{value:.1f}" if abs(value) < 1e6 else f"{value:.3g}"
-
-
 def why_infeasible(load, pairs, rules, joint):
     """One line: the check no pair passes and what the best pair offers, or the closest pair.
 
@@ -296,8 +292,8 @@ def why_infeasible(load, pairs, rules, joint):
             best = candidates[np.lexsort((-candidates, limit[candidates], margin[candidates]))[-1]]
             need, have = result[key]["required"][0, best], limit[best]
             part = pairs.gear[best] if key.startswith("gear_") else f"{pairs.motor[best]} with {pairs.gear[best]}"
-            return (f"no catalog pair can do joint {joint}: needs {_amount(need)} {unit} {what}"
-                    f"{' (safety factor included)' if key != 'gear_life' else ''}, the best has {_amount(have)} {unit} "
+            return (f"no catalog pair can do joint {joint}: needs {amount(need)} {unit} {what}"
+                    f"{' (safety factor included)' if key != 'gear_life' else ''}, the best has {amount(have)} {unit} "
                     f"({part})")
     _, tightest, which = feasible(result, rules)
     best = int(np.argmax(np.where(usable, tightest, -np.inf)[0]))

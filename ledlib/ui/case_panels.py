@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..amounts import amount
 from ..cases import CASE_TITLES, min_clearance, paper_case, tool_peaks, torque_stats
 from ..cases.metrics import Clearance, FieldsByKey, ToolPeaks, TorqueStats
 from ..errors import LedlibError
@@ -141,7 +142,7 @@ def case_response(case, m1, m2, m3, m4, l1, l2, l3, l4, payload_kg=0.0, move_tim
 
 
 def _peaks(stats):
-    return ", ".join(f"T{j + 1} {p:.1f}" for j, p in enumerate(stats.peak_Nm)) + " N·m"
+    return ", ".join(f"T{j + 1} {amount(p)}" for j, p in enumerate(stats.peak_Nm)) + " N·m"
 
 
 def response_text(response):

@@ -20,6 +20,7 @@ import ipywidgets
 import numpy as np
 from matplotlib.figure import Figure
 
+from ..amounts import amount
 from ..cases import CASE_TITLES, build_case
 from ..cases.metrics import FieldsByKey
 from ..control import ALL_STRATEGIES, case_reference, load_drives, make_controller, mismatched_model, simulate
@@ -135,7 +136,8 @@ def control_text(response):
     stats = response.stats
     return (f"{response.title}\npeak error (mrad): "
             + ", ".join(f"q{j + 1} {1e3 * e:.2f}" for j, e in enumerate(stats.peak_error_rad))
-            + "\npeak |T| (N·m): " + ", ".join(f"T{j + 1} {p:.1f}" for j, p in enumerate(stats.peak_joint_torque_Nm))
+            + "\npeak |T| (N·m): "
+            + ", ".join(f"T{j + 1} {amount(p)}" for j, p in enumerate(stats.peak_joint_torque_Nm))
             + "; at the torque limit: "
             + ", ".join(f"{100 * f:.0f} %" for f in stats.saturated_fraction) + " of the time")
 
