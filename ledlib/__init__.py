@@ -6,9 +6,10 @@ The package is cut in layers; each imports only from the layers before it (a tes
 
 ==============  ================================================================================
 ``errors``,     the one exception family; the one input validator; reading data files;
-``validate``,   writing outputs safely
+``validate``,   writing outputs safely; how a figure is printed (three digits once large)
 ``files``,
-``outputs``
+``outputs``,
+``amounts``
 ``dynamics/``   DH transforms, the numeric chain, Lagrange–Euler trace formulas, Newton–Euler,
                 the pinocchio bridge: kernels on plain arrays, which never import the model
 ``model/``      ``Link``, ``Manipulator`` (immutable; their methods call the kernels), pseudo-
