@@ -36,7 +36,8 @@ def arm_coefficients(q, qd, masses=None, lengths=None, payload=0.0):
     ([0.0, 4.905, 0.0, 0.0], 0.3333)
     """
     robot = paper_arm(masses=masses, lengths=lengths, payload=payload)
-    return {"D": robot.inertia_matrix(q), "h": robot.velocity_terms(q, qd), "C": robot.gravity_terms(q)}
+    D, h, C = robot.coefficients(q, qd)
+    return {"D": D, "h": h, "C": C}
 
 
 def coefficients_panel(q, qd, masses=None, lengths=None, payload=0.0):
