@@ -44,6 +44,7 @@ import importlib
 #: ``python -m ledlib`` can build its parser from :mod:`.command` without loading pandas.
 _EXPORTS = {
     "SizingResult": "arm", "case_trajectories": "arm", "size_arm": "arm", "size_variants": "arm",
+    "selectable_pairs": "arm",
     "Catalog": "catalog", "Material": "catalog", "load_catalog": "catalog", "load_materials": "catalog",
     "material": "catalog", "CHECKS": "checks", "Rules": "checks", "pair_table": "checks",
     "JointRequirements": "duty", "cube_mean_torque": "duty", "joint_requirements": "duty",

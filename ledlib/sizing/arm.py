@@ -254,7 +254,23 @@ def _series(load, pairs, p, rules, trajectories):
     return tuple(out)
 
 
-def size_arm(structure, trajectories, catalog, rules=None, robot=None, max_rounds=MAX_ROUNDS, columns=None):
+def selectable_pairs(catalog, rules=None):
+    """The pairs of ``catalog`` a sizing under ``rules`` can choose: :func:`~ledlib.sizing.selection.selectable`
+    of :func:`~ledlib.sizing.checks.pair_table`.
+
+    They depend on the catalog and on the rules' ``strain_wave_efficiency``, ``max_inertia_ratio``,
+    ``accept_unknown`` and ``drive`` only (the safety factors, the emergency factor and the life
+    enter the checks per cycle), so :func:`size_arm` may be given them, computed once.
+
+    >>> from ledlib.sizing.catalog import load_catalog
+    >>> len(selectable_pairs(load_catalog()))
+    81
+    """
+    rules = rules or Rules()
+    return selectable(pair_table(catalog, rules), rules)
+
+
+def size_arm(structure, trajectories, catalog, rules=None, robot=None, max_rounds=MAX_ROUNDS, columns=None, pairs=None):
     """Size one design: the lightest feasible drive per joint, iterated with the drives' masses.
 
     Parameters
@@ -271,6 +287,9 @@ def size_arm(structure, trajectories, catalog, rules=None, robot=None, max_round
     columns : list of LoadColumns, optional
         Precomputed :func:`~ledlib.sizing.model.load_columns` per trajectory (they depend on the
         geometry and the trajectories only: another material or payload reuses them).
+    pairs : Pairs, optional
+        :func:`selectable_pairs` of ``catalog`` and ``rules``, computed once for many sizings (a
+        panel's changes): the pair table of the whole default catalog is most of a sizing's time.
 
     Returns
     -------
@@ -288,7 +307,7 @@ def size_arm(structure, trajectories, catalog, rules=None, robot=None, max_round
     if not trajectories:
         raise LedlibError("size_arm: no trajectories to size against")
     rules = rules or Rules()
-    pairs = selectable(pair_table(catalog, rules), rules)
+    pairs = selectable_pairs(catalog, rules) if pairs is None else pairs
     found = size_variants(structure, trajectories, pairs, rules, columns=columns, robot=robot, max_rounds=max_rounds)
     housing = [0.0] * trajectories[0].n if structure is None else [d.housing_kg for d in structure.drives]
     selections, series, alternatives = [], [], []

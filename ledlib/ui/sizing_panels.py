@@ -20,7 +20,7 @@ from ..cases.metrics import FieldsByKey
 from ..cases.table import DEFAULT_WORKCELL
 from ..errors import LedlibError
 from ..files import file_stamp, resolve
-from ..sizing.arm import size_arm
+from ..sizing.arm import selectable_pairs, size_arm
 from ..sizing.catalog import DEFAULT_MATERIALS, load_materials
 from ..sizing.catalogs import load_catalogs
 from ..sizing.checks import Rules
@@ -148,10 +148,22 @@ def sizing_response(material, l2, l3, payload_kg=0.0, move_time_factor=1.0, safe
         known = _materials(file_stamp(DEFAULT_MATERIALS)).get(material) if isinstance(material, str) else None
         arm = structure.with_material(known or material).with_payload(payload_kg).with_lengths(lengths)
         cycles, columns = _cycles(robot_file, catalog, tuple(lengths), move_time_factor, _stamps(robot_file, catalog))
-        result = size_arm(arm, cycles, loaded_catalog, Rules(torque_safety=safety), columns=columns)
+        result = size_arm(arm, cycles, loaded_catalog, Rules(torque_safety=safety), columns=columns,
+                          pairs=_pairs(robot_file, catalog, _stamps(robot_file, catalog)))
     except LedlibError as err:
         return SizingResponse(error=str(err))
     return SizingResponse(error=None, result=result, table=selection_table(result))
+
+
+@functools.lru_cache(maxsize=4)
+def _pairs(robot_file, catalog, stamps):
+    """The catalog's selectable pairs under the panel's rules, once per version of the files (``stamps``).
+
+    The panel varies only the torque safety factor, which the pair table does not read (see
+    :func:`~ledlib.sizing.arm.selectable_pairs`), so ``Rules()``'s pairs serve every safety: the
+    whole default catalog's pair table was two thirds of a change's time.
+    """
+    return selectable_pairs(_sizing_inputs(robot_file, catalog, stamps)[1], Rules())
 
 
 @functools.lru_cache(maxsize=4)
