@@ -9,6 +9,7 @@ The package is cut in layers; each imports only from the layers before it (a tes
 ``validate``,   file's fields); reading data files; writing outputs safely; how a figure is
 ``fields``,     printed (three digits once large)
 ``files``,
+``streams``,
 ``outputs``,
 ``amounts``
 ``dynamics/``   DH transforms, the numeric chain, Lagrange–Euler trace formulas, Newton–Euler,

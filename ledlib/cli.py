@@ -19,6 +19,7 @@ from .course.command import HELP as COURSE_HELP
 from .errors import LedlibError
 from .model.command import HELP as ROBOT_HELP
 from .sizing.command import HELP as SIZE_HELP
+from .streams import is_standard_output
 
 #: The exit statuses, as every ``--help`` lists them.
 EXIT_HELP = """\
@@ -116,7 +117,7 @@ def run_case(args):
     robot = _load("--robot", load_robot, args.robot)
     workcell = _load("--workcell", load_workcell, args.workcell)
     table = build_case(args.case, robot, workcell, move_time_s=args.move_time)
-    to_stdout = args.csv == "-"
+    to_stdout = is_standard_output(args.csv)
     notes = sys.stderr if to_stdout else sys.stdout  # with --csv -, standard output is the CSV alone
     print(summary(table), file=notes)
     if args.csv is not None:

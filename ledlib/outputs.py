@@ -13,18 +13,17 @@ import errno
 import fnmatch
 import os
 import stat
-import sys
 import tempfile
 from pathlib import Path
 
 from .errors import LedlibError
 from .files import DATA_DIR, resolve
+from .streams import is_standard_output, open_stream, same_stream, write_stream
 
 
 def _umask():
-    """The process umask, read without changing it where Linux allows (``/proc/self/status``).
-
-    Elsewhere it is set and restored at once (``os.umask`` can only be read by setting it).
+    """The process umask, read without changing it where Linux allows (``/proc/self/status``); elsewhere
+    set and restored at once (``os.umask`` can only be read by setting it).
 
     >>> 0 <= _umask() <= 0o777
     True
@@ -40,8 +39,6 @@ def _umask():
     return mask
 
 
-#: Characters written to a stream at a time (standard output, a FIFO): a closed pipe stops the write soon.
-STREAM_CHUNK = 8192
 #: Prefix and suffix of the temp file beside an output: short, so any name the folder accepts works.
 TEMP_PREFIX, TEMP_SUFFIX = ".ledlib-", ".tmp"
 
@@ -61,6 +58,9 @@ def _output_target(path):
     if not text:
         raise LedlibError("output path is empty: give a file name")
     target = Path(os.path.realpath(text))
+    with contextlib.suppress(OSError):  # /dev/stdout onto a pipe: its link's target (pipe:[…]) is no path
+        if stat.S_ISCHR(os.stat(text).st_mode) or stat.S_ISFIFO(os.stat(text).st_mode):
+            target = Path(os.path.abspath(text))
     where = text if str(target) == os.path.abspath(text) else f"{text} (via links: {target})"
     try:
         info = os.stat(target)
@@ -120,12 +120,8 @@ def check_output_path(path):
     Returns
     -------
     pathlib.Path
-        The absolute path that :func:`write_text_safely` writes (symbolic links resolved).
-
-    Raises
-    ------
-    LedlibError
-        The path cannot be written; the message says why.
+        The absolute path that :func:`write_text_safely` writes (symbolic links resolved). A path that
+        cannot be written raises :class:`LedlibError` saying why.
 
     Examples
     --------
@@ -153,7 +149,8 @@ def write_text_safely(path, write, *, encoding="utf-8"):
       the old content.
     * A symbolic link is followed: its target is written as above and the link stays a link.
     * A character device or FIFO (``/dev/null``, a named pipe) is written straight through:
-      no temp file, no rename; an error on the way leaves what was already written.
+      no temp file, no rename; an error on the way leaves what was already written. A FIFO that
+      no process reads is refused at once (it would block).
 
     Parameters
     ----------
@@ -195,7 +192,7 @@ def write_text_safely(path, write, *, encoding="utf-8"):
     """
     target, info = _output_target(path)
     if info is not None and not stat.S_ISREG(info.st_mode):  # device or FIFO: no temp file, no rename
-        with open(target, "w", encoding=encoding, newline="") as handle:
+        with open_stream(target, path, encoding) as handle:
             write(handle)
         return Path(path)
     temp = _staged(target, info, write, encoding)
@@ -269,7 +266,7 @@ def check_output_target(value, option="--csv", inputs=(), stdout=True):
     Traceback (most recent call last):
     ledlib.errors.LedlibError: --csv data/workcell.toml: is the --workcell file; refusing to overwrite an input
     """
-    if value == "-" and stdout:
+    if stdout and is_standard_output(value):  # "-", or /dev/stdout: one stream, said once
         return None
     if not value:
         hint = ", or '-' for standard output" if stdout else ""
@@ -325,8 +322,7 @@ def check_output_targets(outputs, inputs=()):
             continue
         target = check_output_target(value, option, inputs)
         for other, seen in targets.items():
-            if target == seen or (target and seen and target.exists() and seen.exists()
-                                  and os.path.samefile(target, seen)):  # None == None: both standard output
+            if same_stream(target, seen):
                 raise LedlibError(f"{option} {value}: " + (f"standard output is already the {other} output; give "
                                   f"one of them a file" if target is None else f"is also the {other} output; give "
                                   f"each output its own file"))
@@ -366,8 +362,8 @@ def write_outputs(outputs):
     staged, streams, where = [], [], []
     try:
         for option, value, text in outputs:
-            where.append("standard output" if value == "-" else value)
-            if value == "-":
+            where.append("standard output" if is_standard_output(value) else value)
+            if is_standard_output(value):
                 streams.append((option, value, None, text))
                 continue
             target, info = _output_target(value)
@@ -379,16 +375,7 @@ def write_outputs(outputs):
             except OSError as err:
                 raise LedlibError(f"{option} {value}: could not write it: {err.strerror or err}") from None
         for option, value, target, text in streams:
-            try:
-                with contextlib.nullcontext(sys.stdout) if target is None else open(
-                        target, "w", encoding="utf-8", newline="") as handle:
-                    for start in range(0, len(text), STREAM_CHUNK):  # a reader that stops is seen at once
-                        handle.write(text[start:start + STREAM_CHUNK])
-                        handle.flush()
-            except BrokenPipeError:
-                raise
-            except OSError as err:
-                raise LedlibError(f"{option} {value}: could not write it: {err.strerror or err}") from None
+            write_stream(target, text, f"{option} {value}")
         while staged:
             os.replace(*staged[0])
             staged.pop(0)

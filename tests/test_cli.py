@@ -459,3 +459,29 @@ def test_readme_documents_standard_output_statuses_and_columns():
         named |= {f"{first}{i}" for i in range(1, int(last) + 1)}
     named |= {f"D{i}{j}" for i in range(1, 5) for j in range(1, 5)}  # D11..D44, row-major
     assert set(CSV_COLUMNS) <= named
+
+
+def test_csv_into_a_fifo_nobody_reads_is_one_line_not_a_hang(tmp_path, capsys):
+    fifo = tmp_path / "pipe.csv"
+    os.mkfifo(fifo)
+    assert cli.main(["case", "1", "--csv", str(fifo)]) == 2  # before: the open waited for a reader for ever
+    err = capsys.readouterr().err.strip()
+    assert err.endswith("cannot write to it: no process is reading this FIFO") and "\n" not in err, err
+    assert stat.S_ISFIFO(os.lstat(fifo).st_mode) and [p.name for p in tmp_path.iterdir()] == ["pipe.csv"]
+
+
+def test_standard_output_named_twice_is_refused_before_the_work():
+    # a real process: under pytest sys.stdout is not file descriptor 1, so '-' and /dev/stdout differ there
+    run = subprocess.run([sys.executable, "-m", "ledlib", "size", "--csv", "/dev/stdout", "--report", "-"],
+                         capture_output=True, text=True, timeout=120, check=False)
+    assert run.returncode == 2 and run.stdout == "", run  # before: both written, interleaved, to one stream
+    assert run.stderr.strip() == ("error: --report -: standard output is already the --csv output; give "
+                                  "one of them a file")
+
+
+def test_csv_to_dev_stdout_onto_a_pipe():
+    # /dev/stdout -> /proc/self/fd/1 -> 'pipe:[…]', no path: it was refused as a missing folder
+    run = subprocess.run([sys.executable, "-m", "ledlib", "case", "1", "--csv", "/dev/stdout"],
+                         capture_output=True, text=True, timeout=120, check=False)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.splitlines()[0] == ",".join(CSV_COLUMNS)

@@ -8,7 +8,7 @@ import pytest
 PACKAGE = Path(__file__).resolve().parent.parent / "ledlib"
 #: Layers from the bottom; a module may import from its own layer and those before it.
 LAYERS = [
-    {"errors", "validate", "fields", "files", "outputs", "amounts"},
+    {"errors", "validate", "fields", "files", "streams", "outputs", "amounts"},
     {"dynamics"},
     {"model"},
     {"symbolic"},

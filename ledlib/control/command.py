@@ -10,6 +10,7 @@ import io
 import sys
 
 from ..errors import LedlibError
+from ..streams import is_standard_output
 from .controllers import ALL_STRATEGIES, DEFAULT_OMEGA_RAD_S
 
 HELP = """\
@@ -168,7 +169,7 @@ def run(args):
     check_output_targets([("--csv", args.csv)], [(option, value) for option, value in inputs if value is not None])
     drives = None if drive_file is None else load_drives(drive_file)
     robot = load_robot(robot_file, base=args.base, tip=args.tip)
-    to_stdout = args.csv == "-"
+    to_stdout = is_standard_output(args.csv)
     notes = sys.stderr if to_stdout else sys.stdout
     if args.task is not None:
         result = run_task(args, robot, drives, notes)

@@ -10,6 +10,7 @@ import math
 import sys
 
 from ..errors import LedlibError
+from ..streams import is_standard_output
 
 DEFAULT_OUT = "student-notebooks"
 
@@ -69,7 +70,7 @@ def run(args):
     if args.csv is not None:
         check_output_targets([("--csv", args.csv)], [("NOTEBOOK", path) for path in args.notebooks])
     rows = [row for path in args.notebooks for row in grade_notebook(path, args.timeout)]
-    notes = sys.stderr if args.csv == "-" else sys.stdout
+    notes = sys.stderr if is_standard_output(args.csv) else sys.stdout
     for notebook, key, passed, message in rows:
         print(f"{notebook}  {key:<13} {'pass' if passed else 'FAIL'}  {message}", file=notes)
     print(f"{sum(r[2] for r in rows)} of {len(rows)} exercises passed", file=notes)

@@ -1,6 +1,7 @@
 """``python -m ledlib robot FILE``: a robot's chain, DH table and link bodies; ``--toml`` writes it as a robot TOML."""
 
 from ..errors import LedlibError
+from ..streams import is_standard_output
 
 HELP = """\
 Print a robot's chain, its standard DH table (a, alpha, d, theta offset and joint type per row,
@@ -54,7 +55,7 @@ def run(args):
         summary = f"{args.file}: {robot!r}"
     if robot.is_symbolic:
         raise LedlibError(f"{args.file}: has symbolic parameters: the table needs numbers")
-    table_out = sys.stderr if args.toml == "-" else sys.stdout
+    table_out = sys.stderr if is_standard_output(args.toml) else sys.stdout
     print(robot_table(robot, summary), file=table_out)
     if args.toml is not None:
         text = robot_toml(robot, name=Path(args.file).stem, description=f"written by python -m ledlib robot from "

@@ -13,6 +13,7 @@ import sys
 from pathlib import Path
 
 from ..errors import LedlibError
+from ..streams import is_standard_output
 
 DEFAULT_ROBOT = "data/robots/paper_arm.toml"
 DEFAULT_WORKCELL = "data/workcell.toml"
@@ -219,7 +220,8 @@ def run(args, figures=None):
         cycles = case_trajectories(robot, load_workcell(args.workcell), move_time)
     rules = Rules(torque_safety=safety, accept_unknown=args.accept_unknown, drive=DriveRules(supply_voltage_V=supply))
     result = size_arm(structure, cycles, catalog, rules, robot=robot)
-    notes = sys.stderr if "-" in (args.csv, args.report, alternatives) else sys.stdout  # stdout: the output alone
+    to_stdout = any(map(is_standard_output, (args.csv, args.report, alternatives)))
+    notes = sys.stderr if to_stdout else sys.stdout  # standard output: the output alone
     print(report.summary(result), file=notes)
     outputs = [] if args.csv is None else [("--csv", args.csv, report.write_csv(result, io.StringIO()).getvalue())]
     if args.report is not None:  # drawn and rendered before anything is written
