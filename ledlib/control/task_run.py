@@ -99,10 +99,7 @@ def run_task(args, robot, drives, notes):
     title = f"{task.name} on {arm}, {args.strategy}, speed x{args.speed:g}, model masses {args.mismatch:+g} %"
     print("\n".join(summary_lines(title, tracking_stats(result)[0], result)), file=notes)
     check = check_joint_limits(robot, result.q_ref[:, 0], result.qd_ref[:, 0], result.joint_torque_Nm[:, 0])
-    verdict, *joints = check.lines(arm)
-    if not np.isfinite(robot.effort_limits).any() and not np.isfinite(robot.velocity_limits).any():
-        verdict = f"{arm} gives no effort or speed limits: nothing to check the task against"
-    print("\n".join([verdict.replace("do this motion", "do this task"), *joints]), file=notes)
+    print("\n".join(check.lines(arm, motion="task")), file=notes)
     return result
 
 

@@ -46,18 +46,29 @@ class LimitCheck:
         position = (self.q_range[:, 0] >= low) & (self.q_range[:, 1] <= high)
         return position & (self.peak_speed <= self.velocity_limits) & (self.peak_effort <= self.effort_limits)
 
-    def lines(self, robot_name="the arm"):
-        """A verdict and one line per joint: what it needs, its limits, and which it breaks."""
+    def lines(self, robot_name="the arm", digits=4, motion="motion"):
+        """A verdict and one line per joint: what it needs, its limits, and which it breaks.
+
+        ``digits``: significant digits of the needs and limits; ``motion``: what the verdict calls
+        the motion ("task"). A model with no effort and no speed limit gets one line saying so.
+
+        >>> from ledlib import Link, Manipulator
+        >>> check_joint_limits(Manipulator([Link(a=0.5, mass=2.0)]), [[0.0]], [[1.0]], [[4.9]]).lines("it")
+        ['it gives no effort or speed limits: nothing to check the motion against']
+        """
+        if not (np.isfinite(self.effort_limits).any() or np.isfinite(self.velocity_limits).any()):
+            return [f"{robot_name} gives no effort or speed limits: nothing to check the {motion} against"]
         verdict = "can" if self.within.all() else "cannot"
-        lines = [f"{robot_name} {verdict} do this motion within its joint limits"]
+        lines = [f"{robot_name} {verdict} do this {motion} within its joint limits"]
         for k, name in enumerate(self.joint_names):
             angle, speed, force = ("rad", "rad/s", "N·m") if self.revolute[k] else ("m", "m/s", "N")
             parts = []
             for what, need, limit, unit in (("effort", self.peak_effort[k], self.effort_limits[k], force),
                                             ("speed", self.peak_speed[k], self.velocity_limits[k], speed)):
-                known = f"its {what} limit is {limit:.4g} {unit}" if np.isfinite(limit) else f"no {what} limit known"
+                known = f"its {what} limit is {limit:.{digits}g} {unit}" if np.isfinite(limit) else \
+                    f"no {what} limit known"
                 flag = " (over)" if need > limit else ""
-                parts.append(f"needs {need:.4g} {unit}{flag}, {known}")
+                parts.append(f"needs {need:.{digits}g} {unit}{flag}, {known}")
             low, high = self.q_range[k]
             if low < self.position_limits[k, 0] or high > self.position_limits[k, 1]:
                 parts.append(f"moves over [{low:.4g}, {high:.4g}] {angle}, outside its limits "
