@@ -100,8 +100,7 @@ def test_a_task_too_long_for_the_reference_grid_is_refused(tmp_path, capsys):
         one_line_error(capsys)
 
 
-def test_size_refuses_a_urdf_in_one_line_saying_what_reads_one(capsys):
-    path, _ = ur5()
-    assert cli.main(["size", "--robot", path]) == 2
-    err = one_line_error(capsys)
-    assert "is a URDF, and a robot TOML is read here" in err and "--toml OUT.toml" in err
+def test_size_of_a_urdf_without_a_duty_cycle_is_one_line_saying_what_to_give(capsys):
+    path, _ = ur5()   # the paper's cases are the paper arm's: a URDF is sized against a --task or --trajectory
+    assert cli.main(["size", "--robot", path, "--tip", "tool0"]) == 2
+    assert "give the duty cycle, --task FILE.toml or --trajectory CSV" in one_line_error(capsys)

@@ -254,7 +254,8 @@ def _series(load, pairs, p, rules, trajectories):
     return tuple(out)
 
 
-def size_arm(structure, trajectories, catalog, rules=None, robot=None, max_rounds=MAX_ROUNDS, columns=None):
+def size_arm(structure, trajectories, catalog, rules=None, robot=None, max_rounds=MAX_ROUNDS, columns=None,
+             pairs=None):
     """Size one design: the lightest feasible drive per joint, iterated with the drives' masses.
 
     Parameters
@@ -271,6 +272,9 @@ def size_arm(structure, trajectories, catalog, rules=None, robot=None, max_round
     columns : list of LoadColumns, optional
         Precomputed :func:`~ledlib.sizing.model.load_columns` per trajectory (they depend on the
         geometry and the trajectories only: another material or payload reuses them).
+    pairs : ledlib.sizing.checks.Pairs, optional
+        ``selectable(pair_table(catalog, rules), rules)``, precomputed (they depend on the catalog
+        and the rules only: a panel that changes neither reuses them); computed by default.
 
     Returns
     -------
@@ -288,7 +292,7 @@ def size_arm(structure, trajectories, catalog, rules=None, robot=None, max_round
     if not trajectories:
         raise LedlibError("size_arm: no trajectories to size against")
     rules = rules or Rules()
-    pairs = selectable(pair_table(catalog, rules), rules)
+    pairs = selectable(pair_table(catalog, rules), rules) if pairs is None else pairs
     found = size_variants(structure, trajectories, pairs, rules, columns=columns, robot=robot, max_rounds=max_rounds)
     housing = [0.0] * trajectories[0].n if structure is None else [d.housing_kg for d in structure.drives]
     selections, series, alternatives = [], [], []

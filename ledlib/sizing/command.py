@@ -38,7 +38,14 @@ only with the motors it lists.
 By default both of the paper's cases (1: 7-P-9, 2: joint 2 locked 7->9) on the robot file's
 arm are the duty cycles; --trajectory CSV (repeatable) sizes against your own cycles instead:
 columns t_s, q1..qn (rad), optionally qd1..qn and qdd1..qn (else q is differentiated by
-central differences) and jointK_locked (0/1, where a brake holds joint K).
+central differences) and jointK_locked (0/1, where a brake holds joint K); or --task FILE.toml
+(data/tasks/*.toml: joint or Cartesian waypoints, the latter solved by a numerical IK) is the
+duty cycle, and the arm's joint torques and speeds along it are checked against its own effort
+and velocity limits, joint by joint.
+
+--robot ARM.urdf (with --base/--tip LINK) imports a URDF; it needs --task or --trajectory. A
+URDF has no [sizing] table and its link masses already hold its stock drives: the drives are
+selected for the arm as given, and their own masses are not added on top (the output says so).
 
 The robot file's [sizing] table gives the link sections, material and where each drive sits;
 without it the file's masses are sized as they are (no mass feedback). A catalog figure left
@@ -71,7 +78,12 @@ def add_arguments(parser):
     >>> args.payload, args.trajectory, args.safety, catalog_folders(args)
     (1.5, ['a.csv', 'b.csv'], 1.5, ['data/actuators'])
     """
-    parser.add_argument("--robot", default=DEFAULT_ROBOT, metavar="FILE", help=f"robot TOML (default {DEFAULT_ROBOT})")
+    parser.add_argument("--robot", default=DEFAULT_ROBOT, metavar="FILE",
+                        help=f"robot TOML or URDF (.urdf) (default {DEFAULT_ROBOT})")
+    parser.add_argument("--base", metavar="LINK", help="a URDF's link the chain starts at (default: the root)")
+    parser.add_argument("--tip", metavar="LINK", help="a URDF's link the chain ends at (default: the only leaf)")
+    parser.add_argument("--task", default=None, metavar="FILE.toml",
+                        help="a task file (data/tasks/*.toml) as the duty cycle, instead of the cases or --trajectory")
     parser.add_argument("--workcell", default=DEFAULT_WORKCELL, metavar="FILE",
                         help=f"workcell TOML for the paper's cases (default {DEFAULT_WORKCELL})")
     parser.add_argument("--trajectory", action="append", default=None, metavar="CSV",
@@ -133,6 +145,25 @@ def _number(option, value, low, high=math.inf):
     return float(value)
 
 
+def _check_combinations(args, urdf):
+    """The option combinations ``size`` refuses, each in one line."""
+    task = getattr(args, "task", None)
+    if task is not None and args.trajectory:
+        raise LedlibError("--task and --trajectory: give the duty cycle one way, not both")
+    if task is not None and args.move_time is not None:
+        raise LedlibError("--move-time is the paper's cases' move time: a --task file times its own moves")
+    if task is not None and args.workcell != DEFAULT_WORKCELL:
+        raise LedlibError("--workcell is for the paper's cases: a --task file gives the motion")
+    if (getattr(args, "base", None) or getattr(args, "tip", None)) and not urdf:
+        raise LedlibError("--base and --tip are for a URDF --robot (.urdf)")
+    if urdf and args.material:
+        raise LedlibError(f"--material {args.material}: a URDF has no [sizing] table (link sections) to make of "
+                          f"another material")
+    if urdf and task is None and not args.trajectory:
+        raise LedlibError(f"--robot {args.robot}: give the duty cycle, --task FILE.toml or --trajectory CSV (the "
+                          f"paper's cases are the paper arm's)")
+
+
 def run(args, figures=None):
     """Size the drives, print the tables, write the CSV and the report if asked; returns the exit status.
 
@@ -172,24 +203,30 @@ def run(args, figures=None):
     safety = _number("--safety", args.safety, 1.0, 100.0)
     supply = _number("--supply-voltage", getattr(args, "supply_voltage", None), 1e-3, 1e5)
     move_time = args.move_time  # the cases check it and name the real limit (too fast to sample, memory)
-    check_input_file("--robot", args.robot, "TOML")
+    urdf = str(args.robot).lower().endswith(".urdf")
+    task_file = getattr(args, "task", None)
+    _check_combinations(args, urdf)
+    check_input_file("--robot", args.robot, "URDF" if urdf else "TOML")
     folders = catalog_folders(args)
     for folder in folders:
         _check_folder("--catalog", folder)
     trajectories = args.trajectory or []
     for path in trajectories:
         check_input_file("--trajectory", path, "CSV")
-    if not trajectories:
+    if task_file is not None:
+        check_input_file("--task", task_file, "TOML")
+    elif not trajectories:
         check_input_file("--workcell", args.workcell, "TOML")
     read = [f for folder in folders for f in (folder, *_subfolders(folder))]  # MGDB reads its subfolders' CSVs
     inputs = [("--robot", args.robot), ("--workcell", args.workcell)] + [("--catalog", f, "*.csv") for f in read] + [
-        ("--trajectory", t) for t in trajectories]
+        ("--trajectory", t) for t in trajectories] + ([("--task", task_file)] if task_file else [])
     write_drives = getattr(args, "write_drives", None)
     alternatives = getattr(args, "alternatives", None)
     check_output_targets([("--csv", args.csv), ("--report", args.report), ("--alternatives", alternatives),
                           ("--write-drives", write_drives)], inputs)
-    from ..files import read_toml
+    from ..files import read_toml, resolve
     from ..model.robot_file import robot_from_dict
+    from ..model.urdf import import_urdf
     from ..workcell import load_workcell
     from . import report
     from .alternatives import alternatives_table
@@ -198,11 +235,18 @@ def run(args, figures=None):
     from .checks import Rules
     from .drive_limits import DriveRules
     from .structure_file import structure_from_dict
+    from .task_sizing import URDF_MASSES_NOTE, task_limit_check, task_trajectory, with_tool_payload
     from .trajectory import read_trajectory_csv
 
-    doc, robot_path = read_toml(args.robot)
-    robot = robot_from_dict(doc, str(robot_path))
-    structure = structure_from_dict(doc, str(robot_path))
+    notes = sys.stderr if "-" in (args.csv, args.report, alternatives) else sys.stdout  # stdout: the output alone
+    if urdf:
+        imported = import_urdf(args.robot, base=args.base, tip=args.tip)
+        robot, structure, robot_path = imported.robot, None, resolve(args.robot)
+        print(imported.summary(), file=notes)
+    else:
+        doc, robot_path = read_toml(args.robot)
+        robot = robot_from_dict(doc, str(robot_path))
+        structure = structure_from_dict(doc, str(robot_path))
     if structure is None and args.material:
         raise LedlibError(f"--material {args.material}: {robot_path} has no [sizing] table (link sections) to "
                           f"make of another material")
@@ -211,21 +255,31 @@ def run(args, figures=None):
         if args.material:
             structure = structure.with_material(args.material)
     elif payload:
-        robot = robot.with_payload(payload)
+        robot = with_tool_payload(robot, payload)
     catalog = load_catalogs(folders)
-    if trajectories:
+    if task_file is not None:
+        from ..workcell.task import load_task, task_motion
+
+        task = load_task(task_file)
+        cycles = [task_trajectory(task_motion(task, robot), task.name)]
+    elif trajectories:
         cycles = [read_trajectory_csv(path, robot.n) for path in trajectories]
     else:
         cycles = case_trajectories(robot, load_workcell(args.workcell), move_time)
     rules = Rules(torque_safety=safety, accept_unknown=args.accept_unknown, drive=DriveRules(supply_voltage_V=supply))
     result = size_arm(structure, cycles, catalog, rules, robot=robot)
-    notes = sys.stderr if "-" in (args.csv, args.report, alternatives) else sys.stdout  # stdout: the output alone
     print(report.summary(result), file=notes)
+    if urdf or task_file is not None:  # the arm's own limits against what was sized
+        model = robot if structure is None else structure.model(result.history[-1]["drive_kg"])
+        arm = f"the stock {Path(args.robot).stem}" if urdf else Path(args.robot).stem
+        check = task_limit_check(model, cycles).lines(arm + (f" carrying {payload:g} kg" if payload else ""), 7,
+                                                      "task" if task_file else "duty cycle")
+        print("\n".join(["", *([URDF_MASSES_NOTE] if urdf else []), *check]), file=notes)
     outputs = [] if args.csv is None else [("--csv", args.csv, report.write_csv(result, io.StringIO()).getvalue())]
     if args.report is not None:  # drawn and rendered before anything is written
-        shown = report_inputs(robot_path, [c.name for c in cycles], None if trajectories else args.workcell,
-                              folders, catalog, structure.material.name if structure is not None else None,
-                              payload, safety, trajectories)
+        shown = report_inputs(robot_path, [c.name for c in cycles], None if trajectories or task_file else
+                              args.workcell, folders, catalog, structure.material.name if structure is not None
+                              else None, payload, safety, [*trajectories, *([task_file] if task_file else [])])
         outputs.append(("--report", args.report,
                         report.report_html(result, figures(result) if figures is not None else [], shown)))
     if alternatives is not None:
