@@ -19,8 +19,8 @@ import functools
 from dataclasses import dataclass
 from pathlib import Path
 
-import matplotlib.pyplot as plt
 import numpy as np
+from matplotlib.figure import Figure
 
 from ..errors import LedlibError
 from ..files import file_stamp
@@ -196,14 +196,14 @@ def limit_shares_figure(check, figure=None):
     >>> fig = limit_shares_figure(check_joint_limits(arm, [[0.0]], [[1.0]], [[4.0]]))
     >>> [round(bar.get_width()) for bar in fig.axes[0].patches]   # % of 5 N·m, % of 2 rad/s
     [80, 50]
-    >>> plt.close(fig)
     """
     with np.errstate(divide="ignore", invalid="ignore"):   # an unknown limit (inf) shows no bar
         shares = 100 * np.stack([check.peak_effort / check.effort_limits, check.peak_speed / check.velocity_limits])
     shares = np.nan_to_num(shares, nan=0.0)
     n = len(check.joint_names)
     if figure is None:
-        figure, ax = plt.subplots(figsize=(6.0, 0.5 + 0.45 * n))
+        figure = Figure(figsize=(7.5, 0.5 + 0.45 * n))   # not pyplot's: a notebook shows it in the panel only
+        ax = figure.subplots()
         y = np.arange(n)
         for row, (label, offset) in enumerate((("torque / effort limit", -0.2), ("speed / velocity limit", 0.2))):
             ax.barh(y + offset, shares[row], height=0.38, label=label, color=f"C{row}")
