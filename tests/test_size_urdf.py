@@ -16,10 +16,11 @@ import pytest
 from test_urdf_pinocchio import CASES, ROBOTS
 
 from ledlib import LedlibError, load_robot
+from ledlib.files import DATA_DIR
 from ledlib.sizing import command
 from ledlib.workcell.task import load_task, task_motion
 
-NEED = re.compile(r"^  joint (\d) \((\w+)\): needs (\S+) N·m( \(over\))?, its effort limit is (\S+) N·m; needs (\S+)")
+NEED = re.compile(r"^  joint (\d) \(([\w ]+)\): needs (\S+) N·m( \(over\))?, its effort limit is (\S+) N·m")
 
 
 def parse(*argv):
@@ -84,17 +85,28 @@ def test_size_selects_drives_and_reports_the_urdfs_limits_against_the_task(arm, 
         assert joints[1][4] and expected[1] > 150.0 == effort[1]
 
 
-def test_task_on_a_robot_file_with_a_sizing_table(tmp_path, capsys):
+def test_task_on_a_robot_file_with_a_sizing_table_checks_the_arm_carrying_its_drives(tmp_path, capsys):
+    text = (DATA_DIR / "robots" / "paper_arm.toml").read_text()
+    links, frozen = text.split("\n[frozen]\n")
+    robot = tmp_path / "arm.toml"   # the paper arm with an effort limit of 30 N·m on every joint
+    robot.write_text(links.replace('joint = "revolute"\n', 'joint = "revolute"\neffort_limit_Nm = 30.0\n') +
+                     "\n[frozen]\n" + frozen)
     task = tmp_path / "swing.toml"
     task.write_text('space = "joint"\n[time_law]\nkind = "quintic"\nmax_speed_rad_s = 1.0\n'
                     'max_acceleration_rad_s2 = 2.0\nmin_segment_s = 0.5\nrate_hz = 100\n'
                     '[[waypoints]]\nq = [0.0, 0.3, -0.6, 0.3]\n'
                     '[[waypoints]]\nq = [0.8, 0.6, -1.0, 0.4]\ndwell_s = 0.5\n'
                     '[[waypoints]]\nq = [0.0, 0.3, -0.6, 0.3]\n')
-    assert command.run(parse("--task", str(task), "--payload", "1")) == 0
-    out = capsys.readouterr().out
-    assert "sizing of data/robots/paper_arm.toml against task: converged in" in out
-    assert "paper_arm carrying 1 kg gives no effort or speed limits: nothing to check the task against" in out
+    csv = tmp_path / "selection.csv"
+    assert command.run(parse("--robot", str(robot), "--task", str(task), "--payload", "1", "--csv", str(csv))) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert any(re.match(r"sizing of .*arm.toml against task: converged in \d rounds", line) for line in lines)
+    verdict = lines.index("arm carrying 1 kg cannot do this task within its joint limits")
+    joints = [NEED.match(line) for line in lines[verdict + 1:verdict + 5]]
+    # the limit check's arm (the structure's model with the drives selected) has the sizing's own torques
+    # (its per-body load columns): the CSV's peaks, written to 6 digits
+    np.testing.assert_allclose([float(m[3]) for m in joints], pd.read_csv(csv)["peak_torque_Nm"], rtol=1e-5)
+    assert [bool(m[4]) for m in joints] == [False, True, False, False]   # the shoulder: over 30 N·m
 
 
 UR5 = str(ROBOTS / CASES["ur5"][0])
@@ -116,4 +128,17 @@ UR5 = str(ROBOTS / CASES["ur5"][0])
 def test_bad_combinations_are_one_line_errors(argv, message):
     with pytest.raises(LedlibError, match=message) as info:
         command.run(parse(*argv))
+    assert "\n" not in str(info.value)
+
+
+@pytest.mark.parametrize(("content", "message"), [
+    (b"", r"empty.toml: missing field 'space'"),
+    (b"\xff\xfe\x00space", r"empty.toml: not UTF-8 text \(byte 0xff at position 0\)"),
+    (b'space = "joint"\n', r"empty.toml: missing table \[time_law\]"),
+])
+def test_a_bad_task_file_is_one_line_naming_it(content, message, tmp_path):
+    task = tmp_path / "empty.toml"
+    task.write_bytes(content)
+    with pytest.raises(LedlibError, match=message) as info:
+        command.run(parse("--robot", UR5, "--tip", "tool0", "--task", str(task)))
     assert "\n" not in str(info.value)

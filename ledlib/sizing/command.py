@@ -235,7 +235,7 @@ def run(args, figures=None):
     from .checks import Rules
     from .drive_limits import DriveRules
     from .structure_file import structure_from_dict
-    from .task_sizing import URDF_MASSES_NOTE, task_limit_check, task_trajectory, with_tool_payload
+    from .task_sizing import as_imported, task_limit_check, task_trajectory, with_tool_payload
     from .trajectory import read_trajectory_csv
 
     notes = sys.stderr if "-" in (args.csv, args.report, alternatives) else sys.stdout  # stdout: the output alone
@@ -256,8 +256,7 @@ def run(args, figures=None):
             structure = structure.with_material(args.material)
     elif payload:
         robot = with_tool_payload(robot, payload)
-    catalog = load_catalogs(folders)
-    if task_file is not None:
+    if task_file is not None:   # before the catalog: a task refused (unreachable, wrong size) costs no reading
         from ..workcell.task import load_task, task_motion
 
         task = load_task(task_file)
@@ -266,15 +265,18 @@ def run(args, figures=None):
         cycles = [read_trajectory_csv(path, robot.n) for path in trajectories]
     else:
         cycles = case_trajectories(robot, load_workcell(args.workcell), move_time)
+    catalog = load_catalogs(folders)
     rules = Rules(torque_safety=safety, accept_unknown=args.accept_unknown, drive=DriveRules(supply_voltage_V=supply))
     result = size_arm(structure, cycles, catalog, rules, robot=robot)
+    if urdf:   # its masses as given: said among the assumptions
+        result = as_imported(result, robot_path)
     print(report.summary(result), file=notes)
     if urdf or task_file is not None:  # the arm's own limits against what was sized
         model = robot if structure is None else structure.model(result.history[-1]["drive_kg"])
         arm = f"the stock {Path(args.robot).stem}" if urdf else Path(args.robot).stem
         check = task_limit_check(model, cycles).lines(arm + (f" carrying {payload:g} kg" if payload else ""), 7,
                                                       "task" if task_file else "duty cycle")
-        print("\n".join(["", *([URDF_MASSES_NOTE] if urdf else []), *check]), file=notes)
+        print("\n".join(["", *check]), file=notes)
     outputs = [] if args.csv is None else [("--csv", args.csv, report.write_csv(result, io.StringIO()).getvalue())]
     if args.report is not None:  # drawn and rendered before anything is written
         shown = report_inputs(robot_path, [c.name for c in cycles], None if trajectories or task_file else

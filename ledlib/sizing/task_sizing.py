@@ -15,6 +15,8 @@ drive stands in for the stock one. Where a selected drive is heavier than the st
 real arm would need more torque than sized here.
 """
 
+from dataclasses import replace
+
 import numpy as np
 
 from ..model.joint_limits import check_joint_limits
@@ -61,6 +63,22 @@ def task_trajectory(motion, name, speed=1.0):
                       np.zeros(motion.q.shape, dtype=bool))
 
 
+def as_imported(result, source):
+    """A sizing of an imported arm (``structure=None``), named after its file, with :data:`URDF_MASSES_NOTE`
+    among its assumptions (the command's summary and the HTML report list them).
+
+    Examples
+    --------
+    >>> from ledlib.sizing.arm import SizingResult
+    >>> from dataclasses import fields
+    >>> result = SizingResult(**{f.name: None for f in fields(SizingResult)} | {"notes": ("safety 1.5",)})
+    >>> noted = as_imported(result, "ur5.urdf")
+    >>> noted.source, noted.notes[-1][:40]
+    ('ur5.urdf', "model: the URDF's link masses and inerti")
+    """
+    return replace(result, source=str(source), notes=(*result.notes, URDF_MASSES_NOTE))
+
+
 def with_tool_payload(robot, payload_kg):
     """``robot`` carrying a point mass of ``payload_kg`` at its tool point (the tool transform's origin).
 
@@ -97,11 +115,11 @@ def task_limit_check(model, cycles, torques=None):
     Examples
     --------
     >>> from ledlib import Link, Manipulator
-    >>> arm = Manipulator([Link(a=0.5, mass=2.0, com=(-0.25, 0, 0), effort_limit=5.0)])   # N·m
+    >>> arm = Manipulator([Link(a=0.5, mass=2.0, com=(-0.25, 0, 0), effort_limit=5.0)], gravity=(0, -9.81, 0))
     >>> t = np.linspace(0.0, 1.0, 11)
     >>> cycle = Trajectory("hold", t, np.zeros((11, 1)), np.zeros((11, 1)), np.zeros((11, 1)),
     ...                    np.zeros((11, 1), dtype=bool))
-    >>> check = task_limit_check(arm, [cycle])   # 2 kg at 0.25 m against gravity: 4.905 N·m
+    >>> check = task_limit_check(arm, [cycle])   # 2 kg held 0.25 m out across gravity: 4.905 N·m
     >>> round(float(check.peak_effort[0]), 6), check.within.tolist()
     (4.905, [True])
     """

@@ -32,7 +32,7 @@ from ..sizing.command import DEFAULT_CATALOG
 from ..sizing.model import load_columns
 from ..sizing.report import selection_table
 from ..sizing.selection import selectable
-from ..sizing.task_sizing import task_limit_check, task_trajectory, with_tool_payload
+from ..sizing.task_sizing import as_imported, task_limit_check, task_trajectory, with_tool_payload
 from ..validate import real_number
 from ..workcell.task import load_task, task_motion
 from .panel import Panel, slider
@@ -145,6 +145,8 @@ def task_sizing_response(payload_kg=0.0, speed=1.0, *, robot_file, task_file, ba
         cycle = task_trajectory(motion, task.name, speed)
         columns = load_columns(None, cycle, carrying)
         result = size_arm(None, [cycle], records, rules, robot=carrying, columns=[columns], pairs=pairs)
+        if str(robot_file).lower().endswith(".urdf"):
+            result = as_imported(result, robot_file)
         check = task_limit_check(carrying, [cycle], [columns.torque_Nm[..., 0]])
     except LedlibError as err:
         return TaskSizingResponse(error=str(err))
