@@ -145,25 +145,6 @@ def _number(option, value, low, high=math.inf):
     return float(value)
 
 
-def _check_combinations(args, urdf):
-    """The option combinations ``size`` refuses, each in one line."""
-    task = getattr(args, "task", None)
-    if task is not None and args.trajectory:
-        raise LedlibError("--task and --trajectory: give the duty cycle one way, not both")
-    if task is not None and args.move_time is not None:
-        raise LedlibError("--move-time is the paper's cases' move time: a --task file times its own moves")
-    if task is not None and args.workcell != DEFAULT_WORKCELL:
-        raise LedlibError("--workcell is for the paper's cases: a --task file gives the motion")
-    if (getattr(args, "base", None) or getattr(args, "tip", None)) and not urdf:
-        raise LedlibError("--base and --tip are for a URDF --robot (.urdf)")
-    if urdf and args.material:
-        raise LedlibError(f"--material {args.material}: a URDF has no [sizing] table (link sections) to make of "
-                          f"another material")
-    if urdf and task is None and not args.trajectory:
-        raise LedlibError(f"--robot {args.robot}: give the duty cycle, --task FILE.toml or --trajectory CSV (the "
-                          f"paper's cases are the paper arm's)")
-
-
 def run(args, figures=None):
     """Size the drives, print the tables, write the CSV and the report if asked; returns the exit status.
 
@@ -203,9 +184,11 @@ def run(args, figures=None):
     safety = _number("--safety", args.safety, 1.0, 100.0)
     supply = _number("--supply-voltage", getattr(args, "supply_voltage", None), 1e-3, 1e5)
     move_time = args.move_time  # the cases check it and name the real limit (too fast to sample, memory)
+    from .task_sizing import check_task_options
+
     urdf = str(args.robot).lower().endswith(".urdf")
     task_file = getattr(args, "task", None)
-    _check_combinations(args, urdf)
+    check_task_options(args, urdf)
     check_input_file("--robot", args.robot, "URDF" if urdf else "TOML")
     folders = catalog_folders(args)
     for folder in folders:
@@ -226,7 +209,7 @@ def run(args, figures=None):
                           ("--write-drives", write_drives)], inputs)
     from ..files import read_toml, resolve
     from ..model.robot_file import robot_from_dict
-    from ..model.urdf import import_urdf
+    from ..model.urdf import import_urdf, printable
     from ..workcell import load_workcell
     from . import report
     from .alternatives import alternatives_table
@@ -273,7 +256,7 @@ def run(args, figures=None):
     print(report.summary(result), file=notes)
     if urdf or task_file is not None:  # the arm's own limits against what was sized
         model = robot if structure is None else structure.model(result.history[-1]["drive_kg"])
-        arm = f"the stock {Path(args.robot).stem}" if urdf else Path(args.robot).stem
+        arm = printable(f"the stock {Path(args.robot).stem}" if urdf else Path(args.robot).stem)
         check = task_limit_check(model, cycles).lines(arm + (f" carrying {payload:g} kg" if payload else ""), 7,
                                                       "task" if task_file else "duty cycle")
         print("\n".join(["", *check]), file=notes)

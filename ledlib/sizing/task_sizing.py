@@ -19,7 +19,9 @@ from dataclasses import replace
 
 import numpy as np
 
+from ..errors import LedlibError
 from ..model.joint_limits import check_joint_limits
+from .command import DEFAULT_WORKCELL
 from .trajectory import Trajectory
 
 URDF_MASSES_NOTE = ("model: the URDF's link masses and inertias as given (they already hold its stock drives): the "
@@ -128,3 +130,38 @@ def task_limit_check(model, cycles, torques=None):
     return check_joint_limits(model, *(np.concatenate(a) for a in ([c.q for c in cycles], [c.qd for c in cycles],
                                                                     torques)))
 
+
+def check_task_options(args, urdf):
+    """The option combinations ``python -m ledlib size`` refuses with a task or a URDF, each in one line.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        From :func:`ledlib.sizing.command.add_arguments`.
+    urdf : bool
+        ``--robot`` is a URDF.
+
+    Examples
+    --------
+    >>> from argparse import Namespace
+    >>> check_task_options(Namespace(robot="ur5.urdf", task="t.toml", trajectory=["a.csv"], move_time=None,
+    ...                              workcell=DEFAULT_WORKCELL, base=None, tip=None, material=None), True)
+    Traceback (most recent call last):
+    ...
+    ledlib.errors.LedlibError: --task and --trajectory: give the duty cycle one way, not both
+    """
+    task = getattr(args, "task", None)
+    if task is not None and args.trajectory:
+        raise LedlibError("--task and --trajectory: give the duty cycle one way, not both")
+    if task is not None and args.move_time is not None:
+        raise LedlibError("--move-time is the paper's cases' move time: a --task file times its own moves")
+    if task is not None and args.workcell != DEFAULT_WORKCELL:
+        raise LedlibError("--workcell is for the paper's cases: a --task file gives the motion")
+    if (getattr(args, "base", None) or getattr(args, "tip", None)) and not urdf:
+        raise LedlibError("--base and --tip are for a URDF --robot (.urdf)")
+    if urdf and args.material:
+        raise LedlibError(f"--material {args.material}: a URDF has no [sizing] table (link sections) to make of "
+                          f"another material")
+    if urdf and task is None and not args.trajectory:
+        raise LedlibError(f"--robot {args.robot}: give the duty cycle, --task FILE.toml or --trajectory CSV (the "
+                          f"paper's cases are the paper arm's)")

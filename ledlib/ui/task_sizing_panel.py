@@ -17,7 +17,6 @@ is read once per version of the files (:func:`ledlib.files.file_stamp`).
 
 import functools
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -254,4 +253,4 @@ def task_sizing_panel(robot_file, task_file, *, base=None, tip=None, payload_kg=
     controls = {"payload_kg": slider("payload", payload_kg, 0.0, max_payload_kg, max_payload_kg / 50, "kg"),
                 "speed": slider("task speed (x its timing)", 1.0, 0.25, 3.0, 0.05)}
     return Panel(controls, compute=functools.partial(task_sizing_response, **files), render=render, columns=2,
-                 title=f"size {Path(str(robot_file)).stem}'s drives for {Path(str(task_file)).stem}: payload and speed")
+                 title="the arm's drives for its task, and its own limits: change the payload and the speed")
