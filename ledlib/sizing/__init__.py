@@ -19,6 +19,8 @@ The layer is cut by job:
 :mod:`.structure`          structure apart from drives: sections × material, drives as bodies where
                            they sit; :mod:`.structure_file` reads it from a robot file's ``[sizing]``
 :mod:`.trajectory`         duty cycles: the paper's cases or a CSV ``t_s, q1..qn``
+:mod:`.task_sizing`        any arm (a URDF) against a task file: its duty cycle, the payload at the tool
+                           point, the model's own effort and velocity limits checked against it
 :mod:`.model`              joint loads of many variants at once (linear in the body masses)
 :mod:`.duty`               joint requirements: peak, RMS, cube-mean torque, speeds, power, energy
 :mod:`.checks`             the checks of a pair (gear torques, speeds, life; motor RMS, peak, speed;
