@@ -270,7 +270,8 @@ def selectable_pairs(catalog, rules=None):
     return selectable(pair_table(catalog, rules), rules)
 
 
-def size_arm(structure, trajectories, catalog, rules=None, robot=None, max_rounds=MAX_ROUNDS, columns=None, pairs=None):
+def size_arm(structure, trajectories, catalog, rules=None, robot=None, max_rounds=MAX_ROUNDS, columns=None,
+             pairs=None):
     """Size one design: the lightest feasible drive per joint, iterated with the drives' masses.
 
     Parameters
