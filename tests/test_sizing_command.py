@@ -43,7 +43,7 @@ def test_defaults_print_requirements_and_selection_and_write_csv_and_report(tmp_
     assert table["joint"].tolist() == [1, 2, 3, 4] and (table["tightest_margin"] >= 0).all()
     assert table.loc[1, "gear"] == "CSG-20-160-2UH" and table.loc[1, "gear_ratio"] == 160
     page = html.read_text(encoding="utf-8")
-    assert page.count("data:image/png;base64,") == 4
+    assert page.count("data:image/png;base64,") == 6  # envelopes, gear loads, current, winding, margins, loop
     assert not re.search(r"(src|href)=\"(?!data:)", page)  # nothing outside the file
     assert "Every check" in page and "emergency-stop torque" in page
 

@@ -301,6 +301,51 @@ class ElectricalDuty:
     voltage_margin: np.ndarray
 
 
+def electrical_series(torque_Nm, speed_rad_s, t_s, motors, max_winding_C, ambient_C):
+    """Per sample current and terminal voltage of K motors over one cycle, with R at the cycle's winding temperature.
+
+    What :func:`electrical_duty` sums up (and the report draws against time): ``I`` by
+    :func:`winding_current`, the steady winding temperature of its RMS, and ``U`` by
+    :func:`terminal_voltage` with R at that temperature (at ``max_winding_C`` where it is
+    unknown), k_e from the no-load point (else k_t) and the L dI/dt term.
+
+    Parameters as :func:`electrical_duty`'s.
+
+    Returns
+    -------
+    current_A, voltage_V : numpy.ndarray (N, K)
+    rms_current_A, winding_temperature_C : numpy.ndarray (K,)
+        NaN temperature where unknown or in runaway.
+    runaway : numpy.ndarray of bool (K,)
+
+    Examples
+    --------
+    A motor of k_t 0.05 N·m/A, R 1 Ω, no L or I_0, no-load speed 480 rad/s at 24 V (k_e 0.05),
+    R_th 10 K/W, holding 0.05 N·m at 100 rad/s: I = 1 A, T_w = (25 + 0.9025 · 10) / (1 − 0.039) = 35.4 °C,
+    U = R(35.4 °C) · 1 A + 0.05 · 100 = 6.04 V.
+
+    >>> import pandas as pd
+    >>> motor = pd.DataFrame({"k_t_Nm_per_A": [0.05], "I_0_A": [0.0], "R_ohm": [1.0], "L_H": [0.0],
+    ...                       "R_th1_K_per_W": [4.0], "R_th2_K_per_W": [6.0], "voltage_V": [24.0],
+    ...                       "omega_nl_rad_s": [480.0]})
+    >>> I, U, I_rms, T_w, _ = electrical_series(np.full((2, 1), 0.05), np.full((2, 1), 100.0), [0.0, 1.0], motor,
+    ...                                         125.0, 25.0)
+    >>> I[:, 0].tolist(), round(float(T_w[0]), 1), U[:, 0].round(2).tolist()
+    ([1.0, 1.0], 35.4, [6.04, 6.04])
+    """
+    col = {c: motors[c].to_numpy(dtype=float) for c in ("k_t_Nm_per_A", "I_0_A", "R_ohm", "L_H", "R_th1_K_per_W",
+                                                         "R_th2_K_per_W", "voltage_V", "omega_nl_rad_s")}
+    current = winding_current(torque_Nm, speed_rad_s, col["k_t_Nm_per_A"], col["I_0_A"])
+    I_rms = rms_current(current, t_s)
+    temperature, runaway = steady_winding_temperature(I_rms, col["R_ohm"], col["R_th1_K_per_W"] + col["R_th2_K_per_W"],
+                                                      ambient_C)
+    hot = resistance_at(np.where(np.isnan(temperature), max_winding_C, temperature), col["R_ohm"])
+    k_e = back_emf_constant(col["voltage_V"], col["R_ohm"], col["I_0_A"], col["omega_nl_rad_s"])
+    k_e = np.where(np.isnan(k_e), col["k_t_Nm_per_A"], k_e)
+    voltage = terminal_voltage(current, speed_rad_s, k_e, hot, col["L_H"], t_s)
+    return current, voltage, I_rms, temperature, runaway
+
+
 def electrical_duty(torque_Nm, speed_rad_s, t_s, motors, max_winding_C, ambient_C, supply_V=None):
     """Current, winding temperature and voltage of K motors over one cycle.
 
@@ -337,17 +382,11 @@ def electrical_duty(torque_Nm, speed_rad_s, t_s, motors, max_winding_C, ambient_
     >>> round(float(duty.peak_voltage_V[0]), 2), round(float(duty.voltage_margin[0]), 2)
     (1.9, 11.62)
     """
-    col = {c: motors[c].to_numpy(dtype=float) for c in ("k_t_Nm_per_A", "I_0_A", "R_ohm", "L_H", "R_th1_K_per_W",
-                                                         "R_th2_K_per_W", "voltage_V", "omega_nl_rad_s")}
-    current = winding_current(torque_Nm, speed_rad_s, col["k_t_Nm_per_A"], col["I_0_A"])
-    I_rms = rms_current(current, t_s)
-    temperature, runaway = steady_winding_temperature(I_rms, col["R_ohm"], col["R_th1_K_per_W"] + col["R_th2_K_per_W"],
-                                                      ambient_C)
-    hot = resistance_at(np.where(np.isnan(temperature), max_winding_C, temperature), col["R_ohm"])
-    k_e = back_emf_constant(col["voltage_V"], col["R_ohm"], col["I_0_A"], col["omega_nl_rad_s"])
-    k_e = np.where(np.isnan(k_e), col["k_t_Nm_per_A"], k_e)
-    voltage = np.abs(terminal_voltage(current, speed_rad_s, k_e, hot, col["L_H"], t_s)).max(axis=0)
-    supply = np.broadcast_to(col["voltage_V"] if supply_V is None else float(supply_V), voltage.shape)
+    current, voltage, I_rms, temperature, runaway = electrical_series(torque_Nm, speed_rad_s, t_s, motors,
+                                                                      max_winding_C, ambient_C)
+    voltage = np.abs(voltage).max(axis=0)
+    supply = np.broadcast_to(motors["voltage_V"].to_numpy(dtype=float) if supply_V is None else float(supply_V),
+                             voltage.shape)
     with np.errstate(divide="ignore", invalid="ignore"):
         margin = np.where(runaway, -1.0, (max_winding_C - ambient_C) / (temperature - ambient_C) - 1)
         voltage_margin = supply / voltage - 1

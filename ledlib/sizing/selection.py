@@ -230,7 +230,9 @@ class JointSelection:
     :class:`Check`; ``tightest_margin`` is the smallest of their margins (0.2 = 20 % spare).
     The drive figures (current limit in A and as motor torque, the cycle's peak and RMS current,
     peak voltage, steady winding temperature, lowest natural frequency) are NaN where the catalog
-    lacks what they need; ``source`` names the gear's and the motor's catalog rows.
+    lacks what they need; ``source`` names the gear's and the motor's catalog rows;
+    ``motor_record`` is the motor's catalog record (:data:`~ledlib.sizing.records.MOTOR_COLUMNS`, as
+    read), ``gear_efficiency`` the η the checks used, ``stiffness_Nm_per_rad`` the gear's (NaN: unknown).
     """
 
     joint: int
@@ -257,6 +259,9 @@ class JointSelection:
     natural_frequency_Hz: float = np.nan  # noqa: N815 (the unit's symbol)
     source: str = ""
     supply_voltage_V: float = np.nan  # noqa: N815 (the unit's symbol)
+    motor_record: dict = None
+    gear_efficiency: float = np.nan
+    stiffness_Nm_per_rad: float = np.nan  # noqa: N815 (the unit's symbol)
 
 
 def describe(load, pairs, p, rules, joint, housing_kg):
@@ -305,7 +310,9 @@ def describe(load, pairs, p, rules, joint, housing_kg):
                           natural_frequency_Hz=float(result["joint_natural_frequency"]["limit"][0, 0]),
                           source=f"gear: {gear_row.source} ({gear_row.confidence}); motor: {motor_row.source} "
                                  f"({motor_row.confidence})",
-                          supply_voltage_V=float(rules.drive.supply_voltage_V or motor_row.voltage_V))
+                          supply_voltage_V=float(rules.drive.supply_voltage_V or motor_row.voltage_V),
+                          motor_record=motor_row.to_dict(), gear_efficiency=float(pairs.efficiency[p]),
+                          stiffness_Nm_per_rad=float(pairs.drive["stiffness_Nm_per_rad"][p]))
 
 
 #: What would fix a check no pair passes (the default: the gear torque checks').

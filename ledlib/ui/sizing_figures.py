@@ -13,6 +13,7 @@ from typing import NamedTuple
 from matplotlib.figure import Figure
 
 from ..errors import LedlibError
+from ..viz.drive import plot_current_voltage, plot_torque_speed_envelope, plot_winding_temperatures
 from ..viz.sizing import plot_gear_load, plot_margins, plot_mass_history, plot_operating_points
 from ..viz.sizing_in_place import gear_load_extent, operating_points_extent, update_gear_load, update_operating_points
 from .canvas import set_moving
@@ -25,7 +26,8 @@ OPERATING_POINTS_CAPTION = ("Operating points: motor torque against speed along 
 
 
 def report_figures(result):
-    """The figures of a sizing report: operating points, gear loads, margins, the mass loop.
+    """The figures of a sizing report: torque–speed envelopes, gear loads, current and voltage, winding
+    temperatures, margins, the mass loop.
 
     Returns
     -------
@@ -36,16 +38,31 @@ def report_figures(result):
     >>> from ledlib.ui.sizing_panels import sizing_response
     >>> r = sizing_response("aluminium_6061", 0.40, 0.35).result
     >>> [caption.split(":")[0] for caption, _ in report_figures(r)]
-    ['Operating points', 'Gear load', 'Margins', 'Mass loop']
+    ['Operating points', 'Gear load', 'Current and voltage', 'Winding temperature', 'Margins', 'Mass loop']
     """
-    (points, _), (loads, _) = _joint_figures(result)
+    n, drive = len(result.selections), result.rules.drive
+    joints = list(zip(result.series, result.selections, strict=True))
+    envelopes = Figure(figsize=(3.4 * n, 4.8), layout="constrained")
+    for ax, (series, sel) in zip(envelopes.subplots(1, n, squeeze=False)[0], joints, strict=True):
+        plot_torque_speed_envelope(ax, series, sel, drive)
+    [(loads, _)] = _joint_figures(result, kinds=_KINDS[1:])
+    electric = Figure(figsize=(3.4 * n, 5.0), layout="constrained")
+    for column, (series, sel) in zip(electric.subplots(2, n, squeeze=False, sharex="col").T, joints, strict=True):
+        plot_current_voltage(*column, series, sel, drive)
+    winding = Figure(figsize=(max(5.0, 1.8 * n), 3.4), layout="constrained")
+    plot_winding_temperatures(winding.subplots(), result.selections, drive)
     margins = Figure(figsize=(9, 2.8), layout="constrained")
     if any(sel.checks for sel in result.selections):
         plot_margins(margins.subplots(), result.selections)
     loop = Figure(figsize=(5, 3), layout="constrained")
     plot_mass_history(loop.subplots(), result.history)
-    return [(OPERATING_POINTS_CAPTION, points),
+    return [("Operating points: motor torque against speed along each cycle, in the motor's torque–speed envelope "
+             "(peak, continuous rating, thermal and voltage lines where the catalog has their figures)", envelopes),
             ("Gear load: torque at each gear's output along each cycle, against its limits", loads),
+            ("Current and voltage: the motor's current I = T_m/k_t + I_0 sgn ω and terminal voltage "
+             "U = R(T_w) I + k_e ω + L dI/dt along each cycle, against the current limit and the supply", electric),
+            ("Winding temperature: the steady temperature of each cycle's RMS current (the hotter cycle), "
+             "against the maximum", winding),
             ("Margins: limit / required − 1 of every check (safety factors included)", margins),
             ("Mass loop: the drive masses the arm carried, round by round", loop)]
 

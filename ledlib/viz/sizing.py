@@ -55,10 +55,7 @@ def plot_operating_points(ax, series, selection, live=False):
         return []
     checks = _checks(selection)
     speed = checks["motor_speed"].limit
-    artists = []
-    for k, cycle in enumerate(series):   # points as a line's markers: drawn faster than a scatter's
-        artists += ax.plot(np.abs(cycle["motor_speed_rpm"]), np.abs(cycle["motor_torque_Nm"]), "o", ms=2, mew=0,
-                           color=CYCLE_COLORS[k % 4], label=plain_text(cycle["cycle"]), alpha=0.6)
+    artists = plot_cycle_points(ax, series)
     for _, style, label, limit in _envelope(checks):
         artists += ax.plot([0, speed, speed], [limit, limit, 0], **style, label=_valued(label, limit, live))
     artists.append(ax.axhline(selection.motor_rms_torque_Nm, color="k", ls="--", lw=0.8,
@@ -68,6 +65,19 @@ def plot_operating_points(ax, series, selection, live=False):
     ax.set_ylim(bottom=0)
     _legend_below(ax, live)
     return artists
+
+
+def plot_cycle_points(ax, series):
+    """The operating points |T_m| against |n_m| (rpm) of each cycle, one colour per cycle: a line per cycle.
+
+    >>> from matplotlib.figure import Figure
+    >>> cycle = {"cycle": "c", "motor_speed_rpm": np.array([-10.0, 20.0]), "motor_torque_Nm": np.array([0.5, -1.0])}
+    >>> [line.get_xydata().tolist() for line in plot_cycle_points(Figure().subplots(), [cycle])]
+    [[[10.0, 0.5], [20.0, 1.0]]]
+    """
+    return [ax.plot(np.abs(cycle["motor_speed_rpm"]), np.abs(cycle["motor_torque_Nm"]), "o", ms=2, mew=0,
+                    color=CYCLE_COLORS[k % 4], label=plain_text(cycle["cycle"]), alpha=0.6)[0]
+            for k, cycle in enumerate(series)]  # points as a line's markers: drawn faster than a scatter's
 
 
 def _legend_below(ax, live):
