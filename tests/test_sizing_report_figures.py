@@ -136,3 +136,6 @@ def test_the_report_embeds_the_drive_figures_and_the_assumptions(whole):
         assert f"<figcaption>{html.escape(caption)}</figcaption>" in page
     assert page.count("data:image/png;base64,") == 6
     assert "torque–speed envelope" in page and "Current and voltage" in page and "Winding temperature" in page
+    header = "".join(f"<th>{c}</th>" for c in ("gear_efficiency", "max_winding_temperature_C", "ambient_temperature_C",
+                                               "supply_voltage_V", "stiffness_Nm_per_rad", "stiffness_model"))
+    assert header in page.replace("\n", "").replace(" ", "")  # the assumptions table

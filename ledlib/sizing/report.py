@@ -99,6 +99,29 @@ def braking_table(result):
     return pd.DataFrame(rows, columns=columns)
 
 
+def assumptions_table(result):
+    """Per joint what its drive's checks assumed: η, T_max, T_amb, supply, stiffness and its model, the rating.
+
+    >>> from ledlib.sizing import case_trajectories, load_catalog, load_structure, size_arm
+    >>> s = load_structure()
+    >>> table = assumptions_table(size_arm(s, case_trajectories(s.robot), load_catalog()))
+    >>> table.iloc[0, 1:5].tolist(), table.loc[0, "stiffness_model"].split(" (")[0]
+    ([0.7, 125.0, 40.0, 48.0], 'K3')
+    """
+    d, rows = result.rules.drive, []
+    for sel in result.selections:
+        basis = {c.key: c.basis for c in sel.checks}
+        motor = sel.motor_record or {}
+        rows.append({"joint": sel.joint, "gear_efficiency": sel.gear_efficiency,
+                     "max_winding_temperature_C": d.max_winding_temperature_C,
+                     "ambient_temperature_C": d.ambient_temperature_C, "supply_voltage_V": sel.supply_voltage_V,
+                     "stiffness_Nm_per_rad": sel.stiffness_Nm_per_rad,
+                     "stiffness_model": basis.get("joint_natural_frequency", ""),
+                     "continuous_rating": f"{motor['continuous_rating']}: {motor['continuous_torque_definition']}"
+                     if motor else ""})
+    return pd.DataFrame(rows)
+
+
 def checks_table(result):
     """Every check of every selected pair: one row per joint and check (long format).
 
@@ -340,7 +363,10 @@ def report_html(result, figures=(), inputs=None, title="Actuator sizing report")
         png = png_text(fig)
         parts.append(f"<figure><img alt=\"{esc(caption)}\" src=\"data:image/png;base64,{png}\">"
                      f"<figcaption>{esc(caption)}</figcaption></figure>")
-    parts.append("<h2>Assumptions</h2><ul>" + "".join(f"<li>{esc(n)}</li>" for n in result.notes) + "</ul>")
+    parts.append("<h2>Assumptions</h2><p class=\"note\">Per drive: the gear efficiency η, winding limit and ambient, "
+                 "supply, the gear's torsional stiffness (motor side held) and the motor's continuous rating.</p>"
+                 + _table_html(assumptions_table(result)) + "<ul>"
+                 + "".join(f"<li>{esc(n)}</li>" for n in result.notes) + "</ul>")
     parts.append("<p class=\"note\">Checks: " + "; ".join(esc(what) for _, what, _ in CHECKS) + ".</p></body></html>\n")
     return "".join(parts)
 
