@@ -159,7 +159,7 @@ def test_the_report_download_is_the_html_report(default_app):
     _, text, _ = downloads(default_app)["sizing-report.html"]
     assert text.startswith("<!DOCTYPE html>") and text.rstrip().endswith("</html>")
     assert "<h2>Selected drives</h2>" in text and "CSG-20-160-2UH" in text
-    assert text.count('<img alt="') == 4 and "<script" not in text
+    assert text.count('<img alt="') == 6 and "<script" not in text  # the six figures of report_figures
 
 
 def test_changing_the_payload_redraws_the_table_and_the_figure():
@@ -187,11 +187,12 @@ def test_the_figure_is_moved_in_place_and_shows_what_a_new_one_would(monkeypatch
     first, gears = app.response.result, app.response.table["gear"].tolist()
     whole = []
     draw = FigureCanvasAgg.draw
-    monkeypatch.setattr(FigureCanvasAgg, "draw", lambda c: (whole.append(c.figure.get_layout_engine()), draw(c))[1])
+    monkeypatch.setattr(FigureCanvasAgg, "draw", lambda c: (whole.append(c.figure), draw(c))[1])
     control(app, ipywidgets.FloatSlider, "payload").value = 1.6
     monkeypatch.setattr(FigureCanvasAgg, "draw", draw)
     assert app.response.table["gear"].tolist() != gears  # other drives ...
-    assert whole and all(engine is not None for engine in whole)  # ... yet only the report's figures were drawn whole
+    live = [fig for figures in app._live.values() for fig, _ in figures._drawn]  # the page's torque–speed figure
+    assert whole and not any(fig is shown for fig in whole for shown in live)  # ... yet only the report's drawn whole
     fresh = LiveSizingFigures(kinds=(0,))
     fresh.figures(first)
     fresh.forget()

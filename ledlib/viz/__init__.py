@@ -1,4 +1,4 @@
-"""Figures by kind — the arm (:mod:`~ledlib.viz.arm`), matrices and vectors
+"""Figures by kind — the arm (:mod:`~ledlib.viz.arm`), a drive (:mod:`~ledlib.viz.drive`), matrices and vectors
 (:mod:`~ledlib.viz.matrices`), time series (:mod:`~ledlib.viz.series`) and the workcell
 (:mod:`~ledlib.viz.workcell`).
 

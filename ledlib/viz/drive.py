@@ -196,7 +196,7 @@ def plot_winding_temperatures(ax, selections, drive_rules):
     >>> ax = Figure().subplots()
     >>> bars = plot_winding_temperatures(ax, r.selections, r.rules.drive)  # frameless motors: no R_th2
     >>> [float(bar.get_height()) for bar in bars], ax.texts[0].get_text().splitlines()[:2]
-    ([0.0, 0.0, 0.0, 0.0], ['unknown:', 'no k_t_Nm_per_A,'])
+    ([0.0, 0.0, 0.0, 0.0], ['unknown: no k_t_Nm_per_A,', 'R_ohm, R_th1_K_per_W,'])
     """
     temperatures = np.array([sel.winding_temperature_C for sel in selections], dtype=float)
     joints = np.arange(len(selections))
@@ -205,17 +205,15 @@ def plot_winding_temperatures(ax, selections, drive_rules):
     ax.axhline(top, color="C3", lw=1.2, label=f"T_max {top:g} °C")
     ax.axhline(drive_rules.ambient_temperature_C, color="0.4", lw=1, ls="--",
                label=f"T_amb {drive_rules.ambient_temperature_C:g} °C")
+    middle = (drive_rules.ambient_temperature_C + top) / 2  # clear of both lines
     for j, (sel, value) in enumerate(zip(selections, temperatures, strict=True)):
         if np.isfinite(value):
-            text = f"{value:.3g} °C\nI_rms {sel.rms_current_A:.3g} A"
-        elif not sel.motor_record:
-            text = "no pair"
-        elif np.isfinite(sel.rms_current_A):  # the model ran and found no steady state
-            text = "runaway"
+            text, y, va = f"{value:.3g} °C\nI_rms {sel.rms_current_A:.3g} A", value + 0.02 * top, "bottom"
         else:
-            text = "unknown:\nno " + ",\n".join(_missing(sel.motor_record, ELECTRICAL[1:]))
-        ax.text(j, (value if np.isfinite(value) else 0.0) + 0.02 * top, plain_text(text), ha="center", va="bottom",
-                fontsize=7)
+            text = ("no pair" if not sel.motor_record else "runaway" if np.isfinite(sel.rms_current_A)  # no steady T
+                    else textwrap.fill("unknown: no " + ", ".join(_missing(sel.motor_record, ELECTRICAL[1:])), 28))
+            y, va = middle, "center"
+        ax.text(j, y, plain_text(text), ha="center", va=va, fontsize=7)
     ax.set_xticks(joints, [plain_text(f"joint {sel.joint}\n{sel.motor}") for sel in selections], fontsize=7)
     ax.set(ylabel="winding temperature (°C)", title="steady winding temperature of the cycle's RMS current")
     ax.set_ylim(0, 1.25 * top)
