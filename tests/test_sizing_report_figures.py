@@ -5,6 +5,7 @@ Expected values come from the trajectory (Newton–Euler joint torques) and the 
 with pandas, by the formulas of the selection procedure, not from the sizing's own series.
 """
 
+import dataclasses
 import html
 import math
 
@@ -17,7 +18,7 @@ from ledlib.files import DATA_DIR
 from ledlib.sizing import case_trajectories, load_catalog, load_structure, size_arm
 from ledlib.sizing.catalogs import load_catalogs
 from ledlib.sizing.checks import Rules
-from ledlib.sizing.report import report_html
+from ledlib.sizing.report import figure_png, report_html
 from ledlib.ui.sizing_figures import report_figures
 from ledlib.viz.drive import plot_current_voltage, plot_torque_speed_envelope, plot_winding_temperatures
 
@@ -139,3 +140,18 @@ def test_the_report_embeds_the_drive_figures_and_the_assumptions(whole):
     header = "".join(f"<th>{c}</th>" for c in ("gear_efficiency", "max_winding_temperature_C", "ambient_temperature_C",
                                                "supply_voltage_V", "stiffness_Nm_per_rad", "stiffness_model"))
     assert header in page.replace("\n", "").replace(" ", "")  # the assumptions table
+
+
+def test_ids_are_drawn_as_written_never_as_mathtext(todays):
+    """A catalog id with two $ (matplotlib's mathtext) draws literally in every drive figure."""
+    _, _, result = todays
+    odd = "TBMS-$\\undefinedcmd$"
+    sel = dataclasses.replace(result.selections[0], motor=odd, gear=odd)
+    fig = Figure(layout="constrained")
+    envelope, winding = fig.subplots(1, 2)
+    plot_torque_speed_envelope(envelope, result.series[0], sel, result.rules.drive)
+    plot_winding_temperatures(winding, [sel], result.rules.drive)
+    current, voltage = Figure().subplots(2, 1)
+    plot_current_voltage(current, voltage, result.series[0], sel, result.rules.drive)
+    figure_png(fig), figure_png(current.figure)  # would raise on "\\undefinedcmd" read as mathtext
+    assert envelope.get_title().startswith("joint 1: TBMS-\\$") and current.get_title().endswith("\\$")

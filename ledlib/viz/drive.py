@@ -96,7 +96,8 @@ def plot_torque_speed_envelope(ax, series, selection, drive_rules):
     drawn = {"peak": (speeds, line.peak_Nm, dict(color="C3", lw=1.5)),
              "continuous rating": (*rated, dict(color="k", lw=1.5)),
              "thermal": (speeds, line.thermal_Nm, dict(color="C8", lw=1.2)),
-             f"voltage line {line.supply_V:.3g} V": (speeds, line.voltage_Nm, dict(color="C4", lw=1.2))}
+             f"voltage line {line.supply_V:.3g} V, R at {drive_rules.max_winding_temperature_C:g} °C":
+             (speeds, line.voltage_Nm, dict(color="C4", lw=1.2))}
     for name, (x, y, style) in drawn.items():
         if np.isfinite(y).any():
             label = {"peak": f"peak {np.nanmax(y):.3g} N·m",
