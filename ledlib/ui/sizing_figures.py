@@ -47,7 +47,7 @@ def report_figures(result):
         plot_torque_speed_envelope(ax, series, sel, drive)
     [(loads, _)] = _joint_figures(result, kinds=_KINDS[1:])
     electric = Figure(figsize=(3.4 * n, 5.0))  # fixed margins: labels of known size (a layout engine doubles its cost)
-    electric.subplots_adjust(left=0.6 / (3.4 * n), right=1 - 0.15 / (3.4 * n), bottom=0.1, top=0.94, wspace=0.3,
+    electric.subplots_adjust(left=0.75 / (3.4 * n), right=1 - 0.15 / (3.4 * n), bottom=0.1, top=0.94, wspace=0.3,
                              hspace=0.12)
     for column, (series, sel) in zip(electric.subplots(2, n, squeeze=False, sharex="col").T, joints, strict=True):
         plot_current_voltage(*column, series, sel, drive)
