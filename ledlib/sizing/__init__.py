@@ -24,6 +24,8 @@ The layer is cut by job:
 :mod:`.checks`             the checks of a pair (gear torques, speeds, life; motor RMS, peak, speed;
                            inertia ratio), vectorised over catalog pairs
 :mod:`.selection`          the lightest feasible pair per joint
+:mod:`.infeasible`         where none is: the binding check, the best candidate of a class that could
+                           do the job, what it lacks and what would fix it
 :mod:`.arm`                the loop that feeds the selected drives' masses back until stable
 :mod:`.studies`            design studies: material, length, payload, drives relocated to the base
 :mod:`.report`             tables, the CSV and the self-contained HTML report

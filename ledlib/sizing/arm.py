@@ -13,8 +13,9 @@ from ..errors import LedlibError
 from .alternatives import runner_ups
 from .checks import Rules, pair_table
 from .duty import FIGURES, envelope
+from .infeasible import why_infeasible
 from .model import load_columns
-from .selection import JointSelection, describe, joint_load, requirements_of, select_pairs, selectable, why_infeasible
+from .selection import JointSelection, describe, joint_load, requirements_of, select_pairs, selectable
 from .trajectory import trajectory_from_case
 
 MAX_ROUNDS = 10

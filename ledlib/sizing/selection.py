@@ -17,7 +17,6 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
-from ..amounts import amount
 from .checks import CHECK_KEYS, CHECKS, evaluate, feasible
 from .duty import joint_requirements, time_weights, transmitted_torque
 
@@ -306,64 +305,6 @@ def describe(load, pairs, p, rules, joint, housing_kg):
                           source=f"gear: {gear_row.source} ({gear_row.confidence}); motor: {motor_row.source} "
                                  f"({motor_row.confidence})",
                           supply_voltage_V=float(rules.drive.supply_voltage_V or motor_row.voltage_V))
-
-
-#: What would fix a check no pair passes (the default: the gear torque checks').
-FIXES = {"gear_": "a larger gear size (a catalog with one: --catalog), or a lower payload, speed or acceleration",
-         "gear_life": "a larger gear size, or a shorter required life",
-         "gear_max_input_speed": "a lower ratio or a slower move", "gear_average_input_speed": "a lower ratio or a "
-         "slower move", "motor_speed": "a lower ratio or a slower move",
-         "motor_rms_torque": "a larger motor or a higher ratio",
-         "motor_peak_torque": "a larger motor or a higher ratio",
-         "motor_continuous_derated": "a larger motor or a higher ratio",
-         "motor_winding_temperature": "a larger motor, a higher ratio or a cooler ambient",
-         "motor_voltage": "a higher supply voltage (--supply-voltage) or a winding for the speed",
-         "inertia_ratio": "a higher ratio or a motor of more rotor inertia",
-         "drive_current_limit": "a gear of a higher T_R and T_M (a larger size) or a higher ratio",
-         "joint_natural_frequency": "a stiffer (larger) gear, or a lower control bandwidth"}
-
-
-def why_infeasible(load, pairs, rules, joint):
-    """One line: the check no pair passes and what the best pair offers, or the closest pair.
-
-    e.g. ``no catalog pair can do joint 2: needs 76.1 N·m gear repeated peak torque T_R (safety
-    factor included), the best has 36.0 N·m (CSG-14-100-2UH)``.
-
-    Examples
-    --------
-    >>> from ledlib.sizing import Rules, load_catalog, pair_table
-    >>> from ledlib.sizing.trajectory import Trajectory
-    >>> t = np.linspace(0.0, 1.0, 11)[:, None]
-    >>> cycle = Trajectory("hold", t[:, 0], 0 * t, 0 * t, 0 * t, np.zeros(t.shape, bool))
-    >>> load = joint_load(0, [cycle], [1000 + 0 * t[None]], [0 * t[None]])
-    >>> why_infeasible(load, pair_table(load_catalog()), Rules(), joint=2)  # doctest: +ELLIPSIS
-    'no catalog pair can do joint 2: needs 1500.0 N·m gear ..., the best has 841.0 N·m (CSG-40-160-2UH); would fix ...'
-    """
-    index = np.arange(len(pairs))[None, :]
-    result = evaluate(load, pairs, index, rules)
-    usable = ~np.isnan(pairs.mass_kg)
-    for key, what, unit in CHECKS:
-        margin = result[key]["margin"][0]
-        passing = usable & _passes(result, key, rules)[0]
-        if not passing.any():
-            candidates = np.flatnonzero(usable & ~np.isnan(margin))
-            if not len(candidates):
-                return f"no catalog pair can do joint {joint}: none has the figure for the {what} check"
-            # the largest margin; among equal margins (a need so large that every margin rounds to -1) the largest
-            # limit, then the first in the catalog
-            limit = result[key]["limit"][0]
-            best = candidates[np.lexsort((-candidates, limit[candidates], margin[candidates]))[-1]]
-            need, have = result[key]["required"][0, best], limit[best]
-            part = pairs.gear[best] if key.startswith("gear_") else f"{pairs.motor[best]} with {pairs.gear[best]}"
-            return (f"no catalog pair can do joint {joint}: needs {amount(need)} {unit} {what}"
-                    f"{' (safety factor included)' if key != 'gear_life' else ''}, the best has {amount(have)} {unit} "
-                    f"({part}); would fix it: {FIXES.get(key, FIXES['gear_'])}")
-    _, tightest, which = feasible(result, rules)
-    best = int(np.argmax(np.where(usable, tightest, -np.inf)[0]))
-    unknown = [k for k in CHECK_KEYS if not pairs.known[k][best]]
-    lacks = f"; the catalog lacks the figures for {', '.join(unknown)}" if unknown else ""
-    return (f"no catalog pair passes every check of joint {joint} at once; the closest is {pairs.gear[best]} + "
-            f"{pairs.motor[best]} (margin {tightest[0, best]:+.2f} on {CHECK_KEYS[which[0, best]]}{lacks})")
 
 
 def requirements_of(trajectories, torques, inertias):
