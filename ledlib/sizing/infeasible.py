@@ -119,7 +119,7 @@ def _reason(load, pairs, rules, joint, key, what, r, group, passed):
                f"for the {words} check"
     best = np.lexsort((-group, np.nan_to_num(r["limit"], nan=-np.inf), np.where(figure, r["margin"], -np.inf)))[-1]
     p, need, have, margin = group[best], r["required"][best], r["limit"][best], r["margin"][best]
-    gear_only = ORDER[key] in ("gear torque", "gear life", "stiffness")
+    gear_only = key.startswith("gear_") or key == "joint_natural_frequency"
     part = pairs.gear[p] if gear_only else f"{pairs.motor[p]} with {pairs.gear[p]}"
     scaled = key != "motor_winding_temperature" and np.isfinite(need) and np.isfinite(have) and have > 0
     short = need / have if scaled else 1 / (1 + margin) if margin > -1 else np.inf
