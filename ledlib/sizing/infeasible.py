@@ -64,8 +64,9 @@ def why_infeasible(load, pairs, rules, joint):
     """One line: the binding check, the best candidate of the class that could do the job, what it lacks, the fix.
 
     e.g. ``no catalog pair can do joint 2: needs 1.8 N·m motor continuous (RMS) torque (safety
-    factor included); of the 10 pairs that pass the gear torque, ... checks the best has 1.2 N·m
-    (kollmorgen-TBMS-6051-A with CSG-32-160-2UH), 1.5 x short; would fix it: ...``.
+    factor included); of the 21 pairs that pass the gear torque, ... checks, the best has 1.2 N·m
+    (kollmorgen-TBMS-6051-A with CSG-32-160-2UH), margin -0.34; would fix it: a motor of 1.5 x this
+    one's rating, or a higher ratio; ...``.
 
     Parameters
     ----------
@@ -122,7 +123,7 @@ def _reason(load, pairs, rules, joint, key, what, r, group, passed):
     gear_only = key.startswith("gear_") or key == "joint_natural_frequency"
     part = pairs.gear[p] if gear_only else f"{pairs.motor[p]} with {pairs.gear[p]}"
     scaled = key != "motor_winding_temperature" and np.isfinite(need) and np.isfinite(have) and have > 0
-    short = need / have if scaled else 1 / (1 + margin) if margin > -1 else np.inf
+    short = need / have if scaled else 1 / (1 + margin) if margin > -1 else np.inf  # the winding's: on the rise
     need_text = f"needs {amount(need)} {unit} {words}" if np.isfinite(need) else f"fails the {words} check"
     factor = " (safety factor included)" if key != "gear_life" and np.isfinite(need) else ""
     has = f"the best has {amount(have)} {unit} ({part})" if np.isfinite(have) else f"the best is {part}"
