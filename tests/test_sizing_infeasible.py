@@ -1,16 +1,18 @@
 """Why no pair can do a joint: the best candidate of a class that could do the job (ledlib.sizing.infeasible)."""
 
 import csv
+import re
 import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 from ledlib.files import DATA_DIR
 from ledlib.sizing import Rules, load_catalog, pair_table
-from ledlib.sizing.checks import CHECK_KEYS, evaluate
+from ledlib.sizing.checks import CHECK_KEYS, CHECKS, evaluate
 from ledlib.sizing.infeasible import ORDER, why_infeasible
-from ledlib.sizing.selection import joint_load, select_pairs, selectable
+from ledlib.sizing.selection import _passes, joint_load, select_pairs, selectable
 from ledlib.sizing.trajectory import Trajectory
 
 ACTUATORS = DATA_DIR / "actuators"
@@ -54,7 +56,7 @@ def test_the_candidate_is_a_gear_that_carries_the_load_not_the_largest_motor_mar
     need, have = 1.5 * 150 / (50 * 0.7), 1.16
     assert (f"needs {need:.1f} N·m motor continuous (RMS) torque" in reason
             and f"the best has {have:.1f} N·m (kollmorgen-TBMS-6051-A with CSG-40-50-2UH)" in reason), reason
-    assert "of the 2 pairs that pass the gear torque" in reason and f"a motor of {need / have:.2g} x" in reason
+    assert "of the 2 pairs that pass the gear torque" in reason and f"a motor of {need / have:.3g} x" in reason
 
 
 def test_a_speed_that_binds_names_the_ratio_that_would_fix_it(tmp_path):
@@ -89,3 +91,28 @@ def test_an_impossible_payload_names_a_useful_candidate_and_exits_3(tmp_path):
     # the named gear carries the joint's peak with the safety factor (it is the motor that is short)
     assert repeated_peak[named[0]] >= 1.5 * float(joint["peak_torque_Nm"]), joint["infeasible_reason"]
     assert "would fix it: a motor of" in joint["infeasible_reason"]
+
+
+@pytest.mark.parametrize("accept_unknown", [False, True])
+def test_the_candidate_passes_every_check_before_the_one_that_binds(accept_unknown):
+    # today's catalog: strain-wave gears up to 841 N·m and planetary gearheads of a few N·m at ratios up to 100
+    rules, catalog = Rules(accept_unknown=accept_unknown), load_catalog()
+    pairs = selectable(pair_table(catalog, rules), rules)
+    words = {what: key for key, what, _ in CHECKS}
+    order = list(ORDER)
+    named = 0
+    for torque, speed in ((120.0, 0.5), (180.0, 0.7), (400.0, 2.0), (2000.0, 0.5)):
+        load = slow_turn(torque, speed)
+        if select_pairs(load, pairs, rules)[0][0] >= 0:
+            continue
+        reason = why_infeasible(load, pairs, rules, joint=2)
+        key = next(k for w, k in sorted(words.items(), key=lambda item: -len(item[0])) if w in reason)
+        part = re.search(r"\((\S+) with (\S+)\)|\((\S+)\)[,;]", reason)
+        motor, gear = (part[1], part[2]) if part[1] else (None, part[3])
+        index = np.flatnonzero((pairs.gear == gear) & ((pairs.motor == motor) if motor else True))[:1]
+        result = evaluate(load, pairs, index[None], rules)
+        earlier = order[:order.index(key)]
+        assert all(_passes(result, k, rules)[0, 0] for k in earlier), (reason, earlier)
+        assert not _passes(result, key, rules)[0, 0], reason
+        named += 1
+    assert named >= 2

@@ -122,8 +122,8 @@ def test_no_feasible_pair_is_said_with_what_is_needed_and_the_best_there_is(inpu
     needed = 1.5 * result.requirements.peak_torque_Nm[1]
     assert sel.reason == (f"no catalog pair can do joint 2: needs {needed:.1f} N·m gear repeated peak torque T_R "
                           f"(safety factor included), the best has 36.0 N·m (CSG-14-100-2UH); would fix it: a larger "
-                          f"gear size (one of {needed / 36:.2g} x this rating: another catalog, --catalog), or a load "
-                          f"{36 / needed:.2g} x this one (payload, speed, acceleration)")
+                          f"gear size (one of {needed / 36:.3g} x this rating: another catalog, --catalog), or a load "
+                          f"{36 / needed:.3g} x this one (payload, speed, acceleration)")
 
 
 def test_a_loop_cut_short_says_it_did_not_converge(inputs):

@@ -40,23 +40,23 @@ def _results(load, pairs, rules, keys, index):
 def _remedy(key, short, ratio, have):
     """What would fix check ``key`` for a pair ``short`` = required / limit times short of it (ratio N, limit
     ``have``)."""
-    rise = f"rises {short:.2g} x what is allowed" if np.isfinite(short) else "runs away thermally"
-    slower = f"a ratio of at most {ratio / short:.0f} (now {ratio:g}) or a move {short:.2g} x slower"
-    fixes = {"gear_life": f"a gear of {short ** (1 / 3):.2g} x the rated torque T_N (a larger size), or a shorter "
+    rise = f"rises {short:.3g} x what is allowed" if np.isfinite(short) else "runs away thermally"
+    slower = f"a ratio of at most {ratio / short:.0f} (now {ratio:g}) or a move {short:.3g} x slower"
+    fixes = {"gear_life": f"a gear of {short ** (1 / 3):.3g} x the rated torque T_N (a larger size), or a shorter "
                           f"required life",
-             "joint_natural_frequency": f"a gear {short ** 2:.2g} x stiffer (a larger size), or a control bandwidth "
-                                        f"{1 / short:.2g} x this one",
+             "joint_natural_frequency": f"a gear {short ** 2:.3g} x stiffer (a larger size), or a control bandwidth "
+                                        f"{1 / short:.3g} x this one",
              "gear_max_input_speed": slower, "gear_average_input_speed": slower, "motor_speed": slower,
-             "inertia_ratio": f"a ratio of at least {ratio * np.sqrt(short):.0f} (now {ratio:g}), or {short:.2g} x "
+             "inertia_ratio": f"a ratio of at least {ratio * np.sqrt(short):.0f} (now {ratio:g}), or {short:.3g} x "
                               f"the rotor + gear input inertia",
              "motor_winding_temperature": f"a larger motor (the winding {rise}), a higher ratio or a cooler ambient",
              "motor_voltage": f"a supply of at least {have * short:.0f} V (now {have:.0f} V), or a winding for the "
                               f"speed",
              "drive_current_limit": "a gear of a higher T_R and T_M (a larger size), a motor of a higher peak, or a "
                                     "higher ratio"}
-    torque = f"a motor of {short:.2g} x this one's rating, or a higher ratio"
-    load = (f"a larger gear size (one of {short:.2g} x this rating: another catalog, --catalog), or a load "
-            f"{1 / short:.2g} x this one (payload, speed, acceleration)")
+    torque = f"a motor of {short:.3g} x this one's rating, or a higher ratio"
+    load = (f"a larger gear size (one of {short:.3g} x this rating: another catalog, --catalog), or a load "
+            f"{1 / short:.3g} x this one (payload, speed, acceleration)")
     return fixes.get(key, torque if key.startswith("motor_") else load)
 
 
@@ -110,7 +110,7 @@ def why_infeasible(load, pairs, rules, joint):
 def _reason(load, pairs, rules, joint, key, what, r, group, passed):
     """The line of :func:`why_infeasible` for binding check ``key`` over the class ``group`` (its results ``r``)."""
     words, unit = what
-    groups = list(dict.fromkeys(ORDER[k] for k in passed))
+    groups = [f"other {g}" if g == ORDER[key] else g for g in dict.fromkeys(ORDER[k] for k in passed)]
     pass_ = "pairs that pass" if len(group) > 1 else "pair that passes"
     among = f"of the {len(group)} {pass_} the {', '.join(groups[:-1]) + ' and ' if groups[1:] else ''}" \
             f"{groups[-1]} checks" if passed else ""
