@@ -62,7 +62,7 @@ def _bound_all(bound, lo, hi, executor, chunk):
     return np.asarray(low, dtype=float), np.asarray(infeasible, dtype=bool)
 
 
-def branch_and_bound(sizes, bound, executor=None, batch=256, chunk=64, max_boxes=10_000_000):
+def branch_and_bound(sizes, bound, executor=None, batch=256, chunk=64, max_boxes=10_000_000, progress=None):
     """The design of lowest objective among the feasible ones, proven by bounding.
 
     Parameters
@@ -79,6 +79,10 @@ def branch_and_bound(sizes, bound, executor=None, batch=256, chunk=64, max_boxes
         Boxes per ``bound`` call.
     max_boxes : int
         Stop after bounding this many boxes; the result then reports its gap.
+    progress : callable, optional
+        ``progress(settled, boxes)`` after every round: the designs settled so far (evaluated or
+        pruned; ``total`` when the search ends proven) and the boxes bounded (a tqdm bar's
+        update: :func:`ledlib.design.cluster.search_progress`).
 
     Returns
     -------
@@ -139,8 +143,12 @@ def branch_and_bound(sizes, bound, executor=None, batch=256, chunk=64, max_boxes
             else:
                 counter += 1
                 heapq.heappush(queue, (float(low[k]), counter, clo[k], chi[k]))
+        if progress is not None:
+            progress(evaluated + pruned, boxes)
     open_bound = min((q[0] for q in queue if q[0] < best_value), default=math.inf)
     proven = open_bound == math.inf
     pruned += sum(_size(q[2], q[3]) for q in queue if q[0] >= best_value)  # left: they cannot beat it
+    if progress is not None:
+        progress(evaluated + pruned, boxes)
     gap = 0.0 if proven and best is not None else (best_value - open_bound if best is not None else math.inf)
     return SearchResult(best, best_value, gap, evaluated, boxes, pruned, total, proven)
