@@ -91,6 +91,16 @@ def test_progress_reaches_every_design_when_the_search_is_proven(capsys):
     assert "designs settled" in shown and "100%" in shown and f"{result.total / 1000:.2f}k" in shown
 
 
+def test_the_front_reports_its_points(capsys):
+    problem = toy(2, parts=3, k=4)
+    calls = []
+    front = pareto_front(problem.sizes, problem.two_bounds(), progress=lambda points, boxes: calls.append(points))
+    assert calls == [*range(1, len(front.designs) + 1), len(front.designs)]
+    with search_progress(None, show=True, description="front", unit="point") as bar:
+        pareto_front(problem.sizes, problem.two_bounds(), progress=bar)
+    assert f"front: {len(front.designs)}point" in capsys.readouterr().err
+
+
 def test_no_bar_under_pytest():
     with search_progress(10) as bar:
         assert bar is None

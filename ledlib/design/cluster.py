@@ -171,12 +171,15 @@ def design_executor(workers=None, scheduler=None, timeout_s=10.0):
 
 
 @contextmanager
-def search_progress(total, show=None, description="designs settled"):
-    """A ``progress`` callback for :func:`~ledlib.design.search.branch_and_bound`: a tqdm bar.
+def search_progress(total, show=None, description="designs settled", unit="design"):
+    """A ``progress(count, boxes)`` callback for a search: a tqdm bar.
 
-    The bar counts the designs settled (evaluated or pruned) out of ``total`` and shows the boxes
-    bounded; tqdm.auto draws it in a terminal or as a notebook widget. It is off under pytest
-    (:func:`ledlib.sizing.studies.progress_enabled` decides when ``show`` is None); then None.
+    For :func:`~ledlib.design.search.branch_and_bound` the bar counts the designs settled
+    (evaluated or pruned) out of ``total`` (the designs in the space); for
+    :func:`~ledlib.design.front.pareto_front` the front's points (``total=None``,
+    ``unit="point"``); either shows the boxes bounded. tqdm.auto draws it in a terminal or as a
+    notebook widget. It is off under pytest (:func:`ledlib.sizing.studies.progress_enabled`
+    decides when ``show`` is None); then None.
 
     >>> with search_progress(1000) as progress:
     ...     print(progress)
@@ -187,12 +190,12 @@ def search_progress(total, show=None, description="designs settled"):
         return
     from tqdm.auto import tqdm
 
-    bar = tqdm(total=total, desc=description, unit="design", unit_scale=True, file=sys.stderr)
+    bar = tqdm(total=total, desc=description, unit=unit, unit_scale=total is not None, file=sys.stderr)
     shown = [0]
 
-    def update(settled, boxes):
-        bar.update(settled - shown[0])
-        shown[0] = settled
+    def update(count, boxes):
+        bar.update(count - shown[0])
+        shown[0] = count
         bar.set_postfix(boxes=boxes, refresh=False)
 
     try:

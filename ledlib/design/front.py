@@ -71,9 +71,12 @@ def pareto_front(sizes, bounds, executor=None, progress=None, **options):
     bounds : callable
         ``bounds(lo, hi) -> (low_1, low_2, infeasible)``; picklable (a ``functools.partial`` of a
         module-level function) when ``executor`` is a cluster's.
-    executor, progress, options
+    executor, options
         Passed to every :func:`~ledlib.design.search.branch_and_bound` (``batch``, ``chunk``,
-        ``max_boxes``); the bar restarts at each search.
+        ``max_boxes``).
+    progress : callable, optional
+        ``progress(points, boxes)`` after each point found and at the end: the front's points so
+        far and the boxes bounded by all searches (``search_progress(None, unit="point")``'s bar).
 
     Returns
     -------
@@ -96,13 +99,13 @@ def pareto_front(sizes, bounds, executor=None, progress=None, **options):
     proven, level_2 = True, np.inf
     while True:
         least_1 = branch_and_bound(sizes, partial(objective_1_below, bounds, level_2), executor=executor,
-                                   progress=progress, **options)
+                                   **options)
         searches, evaluated, boxes = searches + 1, evaluated + least_1.evaluated, boxes + least_1.boxes
         proven = proven and least_1.proven
         if least_1.design is None:
             break
         least_2 = branch_and_bound(sizes, partial(objective_2_within, bounds, least_1.objective, level_2),
-                                   executor=executor, progress=progress, **options)
+                                   executor=executor, **options)
         searches, evaluated, boxes = searches + 1, evaluated + least_2.evaluated, boxes + least_2.boxes
         proven = proven and least_2.proven
         design = least_2.design if least_2.design is not None else least_1.design
@@ -112,4 +115,8 @@ def pareto_front(sizes, bounds, executor=None, progress=None, **options):
         first.append(float(low_1[0]))
         second.append(float(low_2[0]))
         level_2 = second[-1]
+        if progress is not None:
+            progress(len(designs), boxes)
+    if progress is not None:
+        progress(len(designs), boxes)
     return Front(tuple(designs), np.array(first), np.array(second), searches, evaluated, boxes, proven)
