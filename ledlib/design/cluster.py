@@ -8,7 +8,8 @@ and its progress bar.
   at a cost and no gain: importing distributed takes about 1.2 s, each task about 3 ms, and its
   threads share this process's interpreter lock, so the numpy bound runs no faster;
 * ``workers=N``: a ``LocalCluster`` of N single-threaded worker processes on this machine;
-* ``scheduler="tcp://host:port"``: a running cluster, reached within ``timeout_s`` or refused.
+* ``scheduler="tcp://host:port"``: a running cluster, reached within ``timeout_s`` or refused
+  (its workers import the bound's module, so they need ledlib installed).
 
 The result never depends on the executor: a batch is cut into chunks and their bounds are put back
 in order. A cluster's executor sends the bound (a picklable callable: a ``functools.partial`` of a
@@ -51,7 +52,8 @@ class ClusterExecutor:
             try:
                 pickle.dumps(fn)
             except (pickle.PicklingError, TypeError, AttributeError) as err:
-                raise LedlibError(f"design search: the bound cannot be sent to Dask workers ({err}); pass a "
+                reason = str(err).splitlines()[0] if str(err) else type(err).__name__
+                raise LedlibError(f"design search: the bound cannot be sent to Dask workers ({reason}); pass a "
                                   "functools.partial of a module-level function, not a lambda") from None
             self._shipped = (fn, self.client.scatter(fn, broadcast=True, hash=False))
         arguments = [list(i) for i in iterables]
