@@ -95,6 +95,22 @@ def real_or_symbol(value, name, where=None):
     return real_number(value, name, where)
 
 
+def whole_number(value, name, minimum, maximum, where=None):
+    """A whole number from ``minimum`` to ``maximum`` as an int (a count: workers, evaluations).
+
+    >>> whole_number(4.0, "workers", 1, 8)
+    4
+    >>> whole_number(1e9, "workers", 1, 8)
+    Traceback (most recent call last):
+    ...
+    ledlib.errors.LedlibError: workers: 1000000000.0 must be a whole number from 1 to 8
+    """
+    number = real_number(value, name, where)
+    if not number.is_integer() or not minimum <= number <= maximum:
+        raise LedlibError(f"{_prefix(where)}{name}: {_shown(value)} must be a whole number from {minimum} to {maximum}")
+    return int(number)
+
+
 def _shown(value):
     """``repr`` of a value, shortened: a 400-digit integer or a long string stays one short line."""
     if isinstance(value, int) and not isinstance(value, bool) and abs(value) >= 10**40:

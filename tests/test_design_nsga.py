@@ -1,9 +1,14 @@
 """pymoo's NSGA-II on the toy problem: deterministic, and never better than the proven optimum."""
 
+import re
+
 import numpy as np
+import pytest
 from toy_design import every_design, toy
 
-from ledlib.design.nsga import nsga2_search
+from ledlib import LedlibError
+from ledlib.design.front import pareto_front
+from ledlib.design.nsga import nsga2_front, nsga2_search
 from ledlib.design.search import branch_and_bound
 
 
@@ -32,3 +37,25 @@ def test_no_feasible_design_met_is_reported_as_none():
     problem = toy(1, parts=3, k=6, share=1.01)
     found = nsga2_search(problem.sizes, problem.mass_bound(), evaluations=50, population=10)
     assert found.design is None and found.objective == np.inf and found.evaluations >= 50
+
+
+def test_nsga2s_front_never_beats_the_exact_front():
+    problem = toy(4, parts=4, k=6)
+    exact = pareto_front(problem.sizes, problem.two_bounds(), batch=64)
+    theirs = nsga2_front(problem.sizes, problem.two_bounds(), evaluations=400, seed=2)
+    assert exact.proven and len(theirs.designs) >= 2 and theirs.evaluations >= 400
+    points = list(zip(exact.objective_1, exact.objective_2, strict=True))
+    for m, c in zip(theirs.objective_1, theirs.objective_2, strict=True):
+        assert any(a <= m and b <= c for a, b in points)       # some exact point is at least as good in both
+    designs, mass, compliance, feasible = every_design(problem)
+    for design, m, c in zip(theirs.designs, theirs.objective_1, theirs.objective_2, strict=True):
+        n = np.flatnonzero((designs == design).all(axis=1))[0]
+        assert feasible[n] and (mass[n], compliance[n]) == (m, c)
+
+
+@pytest.mark.parametrize("evaluations, message", [("x", "'x' is not a number"), (2.5, "2.5 must be a whole number"),
+                                                  (1e300, "must be a whole number from 1 to")])
+def test_a_bad_budget_is_a_one_line_error(evaluations, message):
+    problem = toy(1, parts=3, k=6)
+    with pytest.raises(LedlibError, match=rf"^evaluations: .*{re.escape(message)}"):
+        nsga2_search(problem.sizes, problem.mass_bound(), evaluations=evaluations)

@@ -28,7 +28,7 @@ from contextlib import contextmanager
 
 from ..errors import LedlibError
 from ..sizing.studies import progress_enabled
-from ..validate import _shown, real_number
+from ..validate import _shown, real_number, whole_number
 from .search import branch_and_bound
 
 #: The schemes a Dask scheduler address may have.
@@ -59,15 +59,6 @@ class ClusterExecutor:
         arguments = [list(i) for i in iterables]
         tasks = self.client.map(operator.call, [self._shipped[1]] * len(arguments[0]), *arguments, pure=False)
         return self.client.gather(tasks)
-
-
-def _worker_count(workers):
-    limit = 4 * (os.cpu_count() or 1)
-    count = real_number(workers, "workers")
-    if not count.is_integer() or not 1 <= count <= limit:
-        raise LedlibError(f"workers: {_shown(workers)} must be a whole number of processes from 1 to {limit} "
-                          f"(4 per core)")
-    return int(count)
 
 
 def _address(scheduler):
@@ -132,14 +123,14 @@ def design_executor(workers=None, scheduler=None, timeout_s=10.0):
     ...     pass
     Traceback (most recent call last):
     ...
-    ledlib.errors.LedlibError: workers: 0 must be a whole number of processes from 1 to ... (4 per core)
+    ledlib.errors.LedlibError: workers: 0 must be a whole number from 1 to ...
     """
     if workers is not None and scheduler is not None:
         raise LedlibError("design search: give workers (a local cluster) or scheduler (a running one), not both")
     if workers is None and scheduler is None:
         yield None, None
         return
-    count = _worker_count(workers) if scheduler is None else None
+    count = whole_number(workers, "workers", 1, 4 * (os.cpu_count() or 1)) if scheduler is None else None
     address = _address(scheduler) if scheduler is not None else None
     timeout_s = real_number(timeout_s, "timeout_s")
     if timeout_s <= 0:

@@ -7,6 +7,8 @@ each variable an index ``0 .. sizes[v] − 1``, the objective and the feasibilit
 search's ``bound`` on single designs (``lo == hi``, where it is exact) — for a budget of design
 evaluations, and reports the best feasible design it met. A fixed seed makes it deterministic.
 With one objective NSGA-II's ranking reduces to sorting by the objective, the feasible first.
+:func:`nsga2_front` runs it on two objectives (the problem of
+:func:`~ledlib.design.front.pareto_front`) and returns the non-dominated designs it met.
 """
 
 import time
@@ -14,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..validate import real_number
+from ..validate import whole_number
 
 
 @dataclass(frozen=True)
@@ -28,20 +30,56 @@ class GeneticResult:
     seconds: float
 
 
-def _integer_problem(sizes, bound, log):
+@dataclass(frozen=True)
+class GeneticFront:
+    """The non-dominated feasible designs NSGA-II met, by objective 1 rising: ``designs`` (P,)
+    index tuples, ``objective_1``, ``objective_2`` (P,); the designs it evaluated, its time, s."""
+
+    designs: tuple
+    objective_1: np.ndarray
+    objective_2: np.ndarray
+    evaluations: int
+    seconds: float
+
+
+def _run(sizes, bound, objectives, evaluations, population, seed):
+    """Every design NSGA-II evaluated (N, V), their objectives (N, objectives), infeasibility (N,);
+    its run time, s."""
+    from pymoo.algorithms.moo.nsga2 import NSGA2
+    from pymoo.config import Config
     from pymoo.core.problem import Problem
+    from pymoo.operators.crossover.sbx import SBX
+    from pymoo.operators.mutation.pm import PM
+    from pymoo.operators.repair.rounding import RoundingRepair
+    from pymoo.operators.sampling.rnd import IntegerRandomSampling
+    from pymoo.optimize import minimize
+
+    budget = whole_number(evaluations, "evaluations", 1, 10**8)
+    population = whole_number(population, "population", 2, 10**5)
+    log = []
 
     class IntegerDesign(Problem):
         def _evaluate(self, x, out, *args, **kwargs):
             designs = np.rint(x).astype(int)
-            value, infeasible = bound(designs, designs)
-            value, infeasible = np.asarray(value, dtype=float), np.asarray(infeasible, dtype=bool)
-            log.append((designs, value, infeasible))
-            out["F"] = value
+            *values, infeasible = bound(designs, designs)
+            values = np.column_stack([np.asarray(v, dtype=float) for v in values])
+            infeasible = np.asarray(infeasible, dtype=bool)
+            log.append((designs, values, infeasible))
+            out["F"] = values
             out["G"] = np.where(infeasible, 1.0, -1.0)  # pymoo: feasible when G <= 0
 
-    return IntegerDesign(n_var=len(sizes), n_obj=1, n_ieq_constr=1, xl=np.zeros(len(sizes)),
-                         xu=np.asarray(sizes, dtype=float) - 1)
+    Config.warnings["not_compiled"] = False   # the pure-Python pymoo: say nothing at import
+    problem = IntegerDesign(n_var=len(sizes), n_obj=objectives, n_ieq_constr=1, xl=np.zeros(len(sizes)),
+                            xu=np.asarray(sizes, dtype=float) - 1)
+    algorithm = NSGA2(pop_size=population, sampling=IntegerRandomSampling(),
+                      crossover=SBX(prob=1.0, eta=3.0, vtype=float, repair=RoundingRepair()),
+                      mutation=PM(prob=1.0, eta=3.0, vtype=float, repair=RoundingRepair()),
+                      eliminate_duplicates=True)
+    start = time.perf_counter()
+    minimize(problem, algorithm, ("n_eval", budget), seed=whole_number(seed, "seed", 0, 2**32 - 1), verbose=False)
+    seconds = time.perf_counter() - start
+    designs, values, infeasible = (np.concatenate(parts) for parts in zip(*log, strict=True))
+    return designs, values, infeasible, seconds
 
 
 def nsga2_search(sizes, bound, evaluations, population=40, seed=0):
@@ -76,27 +114,39 @@ def nsga2_search(sizes, bound, evaluations, population=40, seed=0):
     >>> found.design, found.objective, found.evaluations >= 60
     ((3, 0), 3.0, True)
     """
-    from pymoo.algorithms.moo.nsga2 import NSGA2
-    from pymoo.config import Config
-    from pymoo.operators.crossover.sbx import SBX
-    from pymoo.operators.mutation.pm import PM
-    from pymoo.operators.repair.rounding import RoundingRepair
-    from pymoo.operators.sampling.rnd import IntegerRandomSampling
-    from pymoo.optimize import minimize
-
-    budget = int(real_number(evaluations, "evaluations"))
-    Config.warnings["not_compiled"] = False   # the pure-Python pymoo: say nothing at import
-    log = []
-    problem = _integer_problem(sizes, bound, log)
-    algorithm = NSGA2(pop_size=int(population), sampling=IntegerRandomSampling(),
-                      crossover=SBX(prob=1.0, eta=3.0, vtype=float, repair=RoundingRepair()),
-                      mutation=PM(prob=1.0, eta=3.0, vtype=float, repair=RoundingRepair()),
-                      eliminate_duplicates=True)
-    start = time.perf_counter()
-    minimize(problem, algorithm, ("n_eval", max(budget, 1)), seed=int(seed), verbose=False)
-    seconds = time.perf_counter() - start
-    designs, value, infeasible = (np.concatenate(parts) for parts in zip(*log, strict=True))
+    designs, values, infeasible, seconds = _run(sizes, bound, 1, evaluations, population, seed)
     if infeasible.all():
         return GeneticResult(None, np.inf, len(designs), seconds)
-    best = np.flatnonzero(~infeasible)[np.argmin(value[~infeasible])]
-    return GeneticResult(tuple(int(i) for i in designs[best]), float(value[best]), len(designs), seconds)
+    best = np.flatnonzero(~infeasible)[np.argmin(values[~infeasible, 0])]
+    return GeneticResult(tuple(int(i) for i in designs[best]), float(values[best, 0]), len(designs), seconds)
+
+
+def nsga2_front(sizes, bounds, evaluations, population=40, seed=0):
+    """NSGA-II on two objectives: the non-dominated feasible designs among all it evaluated.
+
+    ``bounds(lo, hi) -> (objective_1, objective_2, infeasible)`` as for
+    :func:`~ledlib.design.front.pareto_front`, called on single designs only; the other
+    arguments as for :func:`nsga2_search`. Designs with equal objective pairs appear once.
+
+    Returns
+    -------
+    GeneticFront
+
+    Examples
+    --------
+    >>> def bounds(lo, hi):
+    ...     return lo.sum(axis=1), 2 * (15 - hi[:, 0]) + (15 - hi[:, 1]) ** 2, hi.sum(axis=1) < 1
+    >>> front = nsga2_front([16, 16], bounds, evaluations=400, population=20)
+    >>> bool(np.all(np.diff(front.objective_1) > 0) and np.all(np.diff(front.objective_2) < 0))
+    True
+    """
+    designs, values, infeasible, seconds = _run(sizes, bounds, 2, evaluations, population, seed)
+    feasible = np.flatnonzero(~infeasible)
+    order = feasible[np.lexsort((values[feasible, 1], values[feasible, 0]))]   # objective 1, then 2
+    kept, least_2 = [], np.inf
+    for k in order:                     # by objective 1 rising: non-dominated when objective 2 falls
+        if values[k, 1] < least_2:
+            kept.append(k)
+            least_2 = values[k, 1]
+    return GeneticFront(tuple(tuple(int(i) for i in designs[k]) for k in kept), values[kept, 0], values[kept, 1],
+                        len(designs), seconds)
