@@ -27,8 +27,8 @@ def test_a_two_worker_local_cluster_gives_the_serial_results():
     assert spread == serial
     assert len(serial_front.designs) >= 3 and front.designs == serial_front.designs
     assert np.array_equal(front.objective_2, serial_front.objective_2)
-    assert (front.searches, front.evaluated, front.boxes) == (serial_front.searches, serial_front.evaluated,
-                                                              serial_front.boxes)
+    assert (front.evaluated, front.boxes, front.pruned) == (serial_front.evaluated, serial_front.boxes,
+                                                            serial_front.pruned)
 
 
 @pytest.mark.parametrize("workers", [0, -1, 1e9, "x", 2.5, True, np.nan])
@@ -91,14 +91,14 @@ def test_progress_reaches_every_design_when_the_search_is_proven(capsys):
     assert "designs settled" in shown and "100%" in shown and f"{result.total / 1000:.2f}k" in shown
 
 
-def test_the_front_reports_its_points(capsys):
+def test_the_front_reports_the_designs_it_settled():
     problem = toy(2, parts=3, k=4)
     calls = []
-    front = pareto_front(problem.sizes, problem.two_bounds(), progress=lambda points, boxes: calls.append(points))
-    assert calls == [*range(1, len(front.designs) + 1), len(front.designs)]
-    with search_progress(None, show=True, description="front", unit="point") as bar:
-        pareto_front(problem.sizes, problem.two_bounds(), progress=bar)
-    assert f"front: {len(front.designs)}point" in capsys.readouterr().err
+    front = pareto_front(problem.sizes, problem.two_bounds(), batch=4,
+                         progress=lambda settled, boxes: calls.append((settled, boxes)))
+    settled, boxes = np.array(calls).T
+    assert front.proven and len(calls) > 2 and np.all(np.diff(settled) >= 0)
+    assert (settled[-1], boxes[-1]) == (front.total, front.boxes)
 
 
 def test_no_bar_under_pytest():

@@ -1,4 +1,4 @@
-"""The Pareto front by epsilon-constraint searches against brute force on a small space."""
+"""The Pareto front by one bounded search against brute force on small spaces."""
 
 import pytest
 from toy_design import every_design, toy
@@ -21,7 +21,7 @@ def test_the_front_is_the_brute_force_front(seed):
     front = pareto_front(problem.sizes, problem.two_bounds(), batch=16, chunk=8)
     assert front.proven and len(expected) >= 3          # a front, not a single point
     assert list(zip(front.objective_1.tolist(), front.objective_2.tolist(), strict=True)) == expected
-    assert front.searches == 2 * len(expected) + 1
+    assert front.evaluated + front.pruned == front.total
     # each design is feasible and has the objectives reported, by the plain sums
     designs, mass, compliance, feasible = every_design(problem)
     index = {tuple(d): n for n, d in enumerate(designs.tolist())}
@@ -34,7 +34,7 @@ def test_nothing_feasible_gives_an_empty_proven_front():
     problem = toy(1, parts=3, k=4, share=1.01)
     assert not every_design(problem)[3].any()
     front = pareto_front(problem.sizes, problem.two_bounds())
-    assert front.designs == () and front.proven and front.searches == 1
+    assert front.designs == () and front.proven and front.boxes == 1
 
 
 def test_a_search_stopped_early_marks_the_front_unproven():

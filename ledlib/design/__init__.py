@@ -20,8 +20,8 @@ and checks, never a copy of them) and below the figures and panels. Cut by job:
                            exact on single designs; an executor passed in; the gap and the counts
 :mod:`.cluster`            where a search's batches are bounded: this process, a Dask
                            ``LocalCluster``, a running cluster; its tqdm bar
-:mod:`.front`              the exact Pareto front of two objectives by an epsilon-constraint sweep of
-                           proven searches
+:mod:`.front`              the exact Pareto front of two objectives by one branch and bound that
+                           keeps the non-dominated designs met
 :mod:`.nsga`               the comparison: pymoo's NSGA-II on the same integer problem
 =========================  =========================================================================
 """

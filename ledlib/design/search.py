@@ -52,14 +52,21 @@ def _size(lo, hi):
     return math.prod(int(h - l + 1) for l, h in zip(lo, hi, strict=True))
 
 
-def _bound_all(bound, lo, hi, executor, chunk):
+def bound_boxes(bound, lo, hi, executor=None, chunk=64):
+    """``bound(lo, hi)`` on a batch of boxes, in chunks of ``chunk`` through ``executor.map`` (when
+    given and the batch is larger): its lower bounds as floats, its last output (infeasible) as bools.
+
+    >>> lo = np.array([[0, 1], [2, 2]])
+    >>> bound_boxes(lambda lo, hi: (lo.sum(axis=1), hi[:, 0] > 1), lo, lo)
+    (array([1., 4.]), array([False,  True]))
+    """
     if executor is None or len(lo) <= chunk:
-        low, infeasible = bound(lo, hi)
+        parts = [bound(lo, hi)]
     else:
         starts = range(0, len(lo), chunk)
         parts = list(executor.map(bound, [lo[s:s + chunk] for s in starts], [hi[s:s + chunk] for s in starts]))
-        low, infeasible = (np.concatenate([p[k] for p in parts]) for k in (0, 1))
-    return np.asarray(low, dtype=float), np.asarray(infeasible, dtype=bool)
+    *lows, infeasible = (np.concatenate([np.asarray(p[k]) for p in parts]) for k in range(len(parts[0])))
+    return (*(low.astype(float) for low in lows), infeasible.astype(bool))
 
 
 def branch_and_bound(sizes, bound, executor=None, batch=256, chunk=64, max_boxes=10_000_000, progress=None):
@@ -105,7 +112,7 @@ def branch_and_bound(sizes, bound, executor=None, batch=256, chunk=64, max_boxes
     best, best_value = None, math.inf
     evaluated = boxes = pruned = 0
     lo0, hi0 = np.zeros((1, len(sizes)), dtype=int), np.array([sizes], dtype=int) - 1
-    low, infeasible = _bound_all(bound, lo0, hi0, executor, chunk)
+    low, infeasible = bound_boxes(bound, lo0, hi0, executor, chunk)
     boxes += 1
     queue, counter = [], 0
     if infeasible[0]:
@@ -130,7 +137,7 @@ def branch_and_bound(sizes, bound, executor=None, batch=256, chunk=64, max_boxes
         if not children_lo:
             break
         clo, chi = np.array(children_lo), np.array(children_hi)
-        low, infeasible = _bound_all(bound, clo, chi, executor, chunk)
+        low, infeasible = bound_boxes(bound, clo, chi, executor, chunk)
         boxes += len(clo)
         single = np.all(clo == chi, axis=1)
         evaluated += int(single.sum())
