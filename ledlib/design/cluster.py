@@ -164,15 +164,14 @@ def design_executor(workers=None, scheduler=None, timeout_s=10.0):
 
 
 @contextmanager
-def search_progress(total, show=None, description="designs settled", unit="design"):
-    """A ``progress(count, boxes)`` callback for a search: a tqdm bar.
+def search_progress(total, show=None, description="designs settled"):
+    """A ``progress(settled, boxes)`` callback for a search: a tqdm bar.
 
-    For :func:`~ledlib.design.search.branch_and_bound` the bar counts the designs settled
-    (evaluated or pruned) out of ``total`` (the designs in the space); for
-    :func:`~ledlib.design.front.pareto_front` the front's points (``total=None``,
-    ``unit="point"``); either shows the boxes bounded. tqdm.auto draws it in a terminal or as a
-    notebook widget. It is off under pytest (:func:`ledlib.sizing.studies.progress_enabled`
-    decides when ``show`` is None); then None.
+    The bar counts the designs settled (evaluated or pruned) by
+    :func:`~ledlib.design.search.branch_and_bound` or :func:`~ledlib.design.front.pareto_front`
+    out of ``total`` (the designs in the space) and shows the boxes bounded; tqdm.auto draws it
+    in a terminal or as a notebook widget. It is off under pytest
+    (:func:`ledlib.sizing.studies.progress_enabled` decides when ``show`` is None); then None.
 
     >>> with search_progress(1000) as progress:
     ...     print(progress)
@@ -183,12 +182,12 @@ def search_progress(total, show=None, description="designs settled", unit="desig
         return
     from tqdm.auto import tqdm
 
-    bar = tqdm(total=total, desc=description, unit=unit, unit_scale=total is not None, file=sys.stderr)
+    bar = tqdm(total=total, desc=description, unit="design", unit_scale=True, file=sys.stderr)
     shown = [0]
 
-    def update(count, boxes):
-        bar.update(count - shown[0])
-        shown[0] = count
+    def update(settled, boxes):
+        bar.update(settled - shown[0])
+        shown[0] = settled
         bar.set_postfix(boxes=boxes, refresh=False)
 
     try:
@@ -197,12 +196,32 @@ def search_progress(total, show=None, description="designs settled", unit="desig
         bar.close()
 
 
-def bounded_search(sizes, bound, workers=None, scheduler=None, show_progress=None, **options):
-    """:func:`~ledlib.design.search.branch_and_bound` on the executor asked for, with its bar.
+def bounded_search(sizes, bound, workers=None, scheduler=None, show_progress=None, search=branch_and_bound,
+                   **options):
+    """A search on the executor asked for, with its bar: what the ``design`` command runs.
 
-    Prints the Dask dashboard's link when a cluster is used. ``options`` go to the search
-    (``batch``, ``chunk``, ``max_boxes``).
+    Prints the Dask dashboard's link when a cluster is used.
 
+    Parameters
+    ----------
+    sizes, bound
+        The space and its bound, as ``search`` takes them.
+    workers, scheduler
+        As for :func:`design_executor` (neither: in this process).
+    show_progress : bool, optional
+        The bar (:func:`search_progress`).
+    search : callable
+        :func:`~ledlib.design.search.branch_and_bound` (the optimum) or
+        :func:`~ledlib.design.front.pareto_front` (the front).
+    options
+        To the search (``batch``, ``chunk``, ``max_boxes``).
+
+    Returns
+    -------
+    SearchResult or Front
+
+    Examples
+    --------
     >>> def bound(lo, hi):
     ...     return lo[:, 0] + 2 * lo[:, 1], hi.sum(axis=1) < 3
     >>> bounded_search([4, 4], bound).design
@@ -212,4 +231,4 @@ def bounded_search(sizes, bound, workers=None, scheduler=None, show_progress=Non
         if dashboard:
             print(f"Dask dashboard: {dashboard}")
         with search_progress(math.prod(int(s) for s in sizes), show_progress) as progress:
-            return branch_and_bound(sizes, bound, executor=executor, progress=progress, **options)
+            return search(sizes, bound, executor=executor, progress=progress, **options)
