@@ -1,11 +1,13 @@
 """The search's executors: a two-worker LocalCluster gives the serial result; bad values are refused fast."""
 
 import socket
+import threading
 import time
+from functools import partial
 
 import numpy as np
 import pytest
-from toy_design import every_design, toy
+from toy_design import every_design, mass_bound, toy
 
 from ledlib import LedlibError
 from ledlib.design.cluster import ClusterExecutor, design_executor, search_progress
@@ -72,8 +74,9 @@ def test_workers_and_scheduler_together_are_refused():
 
 
 def test_a_bound_that_cannot_be_pickled_is_named_before_any_task():
-    with pytest.raises(LedlibError, match=r"functools\.partial of a module-level function"):
-        ClusterExecutor(client=None).map(lambda lo, hi: (lo, hi), [np.zeros((1, 1))], [np.zeros((1, 1))])
+    unpicklable = partial(mass_bound, threading.Lock())
+    with pytest.raises(LedlibError, match=r"cannot be sent to Dask workers \(cannot pickle '_thread\.lock'"):
+        ClusterExecutor(client=None).map(unpicklable, [np.zeros((1, 1))], [np.zeros((1, 1))])
 
 
 def test_progress_reaches_every_design_when_the_search_is_proven(capsys):

@@ -12,8 +12,8 @@ and its progress bar.
   (its workers import the bound's module, so they need ledlib installed).
 
 The result never depends on the executor: a batch is cut into chunks and their bounds are put back
-in order. A cluster's executor sends the bound (a picklable callable: a ``functools.partial`` of a
-module-level function, with its shared arrays) to every worker **once** per search, then only the
+in order. A cluster's executor sends the bound (a picklable callable, e.g. a ``functools.partial``
+of a module-level function and its shared arrays) to every worker **once** per search, then only the
 boxes' index arrays. :func:`search_progress` is the tqdm bar over the designs settled.
 """
 
@@ -49,12 +49,14 @@ class ClusterExecutor:
 
     def map(self, fn, *iterables):
         if self._shipped[0] is not fn:
+            import cloudpickle  # what Dask sends functions with (distributed depends on it)
+
             try:
-                pickle.dumps(fn)
+                cloudpickle.dumps(fn)
             except (pickle.PicklingError, TypeError, AttributeError) as err:
                 reason = str(err).splitlines()[0] if str(err) else type(err).__name__
                 raise LedlibError(f"design search: the bound cannot be sent to Dask workers ({reason}); pass a "
-                                  "functools.partial of a module-level function, not a lambda") from None
+                                  "functools.partial of a module-level function and arrays") from None
             self._shipped = (fn, self.client.scatter(fn, broadcast=True, hash=False))
         arguments = [list(i) for i in iterables]
         tasks = self.client.map(operator.call, [self._shipped[1]] * len(arguments[0]), *arguments, pure=False)
