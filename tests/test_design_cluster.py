@@ -15,7 +15,7 @@ from ledlib.design.front import pareto_front
 from ledlib.design.search import branch_and_bound
 
 
-def test_a_two_worker_local_cluster_gives_the_serial_results():
+def test_a_two_worker_local_cluster_and_its_scheduler_give_the_serial_results():
     problem, small = toy(11, parts=5, k=6), toy(13, parts=3, k=4)
     _, mass, _, feasible = every_design(problem)
     serial = branch_and_bound(problem.sizes, problem.mass_bound(), batch=64, chunk=16)
@@ -26,7 +26,14 @@ def test_a_two_worker_local_cluster_gives_the_serial_results():
         assert len(executor.client.scheduler_info()["workers"]) == 2
         spread = branch_and_bound(problem.sizes, problem.mass_bound(), executor=executor, batch=64, chunk=16)
         front = pareto_front(small.sizes, small.two_bounds(), executor=executor, batch=256, chunk=16)
-    assert spread == serial
+        # the same cluster reached as a running one, by its scheduler's address; a worker's is refused
+        address, worker = executor.client.scheduler.address, next(iter(executor.client.scheduler_info()["workers"]))
+        with design_executor(scheduler=address, timeout_s=5.0) as (remote, _):
+            reached = branch_and_bound(problem.sizes, problem.mass_bound(), executor=remote, batch=64, chunk=16)
+        with pytest.raises(LedlibError, match=r"is a Dask Worker, not a scheduler"), \
+                design_executor(scheduler=worker, timeout_s=5.0):
+            pass
+    assert spread == serial and reached == serial
     assert len(serial_front.designs) >= 3 and front.designs == serial_front.designs
     assert np.array_equal(front.objective_2, serial_front.objective_2)
     assert (front.evaluated, front.boxes, front.pruned) == (serial_front.evaluated, serial_front.boxes,
