@@ -16,8 +16,9 @@ sections bear those least loads best — and it is the caller's (:mod:`ledlib.si
 Best-first: the boxes of lowest bound are split (the widest variable in halves) and their
 children bounded in one batch; a child is pruned when it is infeasible or cannot beat the best
 design found. When no box left can beat it, that design is the proven optimum (gap 0). Batches
-go through an ``executor`` passed in (``concurrent.futures``, or a Dask client's
-``get_executor()``): its ``map`` runs ``bound`` on chunks; the result does not depend on it.
+go through an ``executor`` passed in (``concurrent.futures``, or a Dask cluster's from
+:func:`ledlib.design.cluster.design_executor`): its ``map`` runs ``bound`` on chunks; the result
+does not depend on it.
 """
 
 import heapq
