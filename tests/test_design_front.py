@@ -3,6 +3,7 @@
 import pytest
 from toy_design import every_design, toy
 
+from ledlib import LedlibError
 from ledlib.design.front import pareto_front
 
 
@@ -41,3 +42,8 @@ def test_a_search_stopped_early_marks_the_front_unproven():
     problem = toy(2, parts=4, k=5)
     front = pareto_front(problem.sizes, problem.two_bounds(), batch=4, max_boxes=20)
     assert not front.proven
+
+
+def test_sizes_are_checked():
+    with pytest.raises(LedlibError, match="at least one choice"):
+        pareto_front([3, 0], toy(1, parts=2, k=3).two_bounds())

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .search import _size, bound_boxes
+from .search import _size, bound_boxes, checked_sizes, split_box
 
 
 @dataclass(frozen=True)
@@ -101,7 +101,7 @@ def pareto_front(sizes, bounds, executor=None, batch=256, chunk=64, max_boxes=10
     >>> front.designs, front.objective_1.tolist(), front.objective_2.tolist(), front.proven
     (((0, 1), (1, 1), (2, 1), (2, 2)), [1.0, 2.0, 3.0, 4.0], [5.0, 3.0, 1.0, 0.0], True)
     """
-    sizes = [int(s) for s in sizes]
+    sizes = checked_sizes(sizes)
     total = math.prod(sizes)
     incumbents, queue = _Incumbents(), []
     counts = {"evaluated": 0, "boxes": 0, "pruned": 0}
@@ -124,17 +124,11 @@ def pareto_front(sizes, bounds, executor=None, batch=256, chunk=64, max_boxes=10
     settle(np.zeros((1, len(sizes)), dtype=int), np.array([sizes], dtype=int) - 1)
     while queue and counts["boxes"] < max_boxes:
         children = []
-        for _ in range(min(batch, len(queue))):
-            low_1, _, lo, hi, low_2 = heapq.heappop(queue)
+        for low_1, _, lo, hi, low_2 in [heapq.heappop(queue) for _ in range(min(batch, len(queue)))]:
             if incumbents.covers(low_1, low_2):           # a design met since it was bounded covers it
                 counts["pruned"] += _size(lo, hi)
-                continue
-            v = int(np.argmax(hi - lo))
-            middle = (lo[v] + hi[v]) // 2
-            for a, b in ((lo[v], middle), (middle + 1, hi[v])):
-                clo, chi = lo.copy(), hi.copy()
-                clo[v], chi[v] = a, b
-                children.append((clo, chi))
+            else:
+                children += split_box(lo, hi)
         if children:
             settle(np.array([c[0] for c in children]), np.array([c[1] for c in children]))
         if progress is not None:

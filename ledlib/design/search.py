@@ -53,6 +53,36 @@ def _size(lo, hi):
     return math.prod(int(h - l + 1) for l, h in zip(lo, hi, strict=True))
 
 
+def checked_sizes(sizes):
+    """The choices per variable as ints, each at least 1, or a :class:`LedlibError`.
+
+    >>> checked_sizes([3, 0])
+    Traceback (most recent call last):
+    ...
+    ledlib.errors.LedlibError: design search: every variable needs at least one choice, got sizes [3, 0]
+    """
+    sizes = [int(s) for s in sizes]
+    if not sizes or min(sizes) < 1:
+        raise LedlibError(f"design search: every variable needs at least one choice, got sizes {sizes}")
+    return sizes
+
+
+def split_box(lo, hi):
+    """The two halves of a box (its widest variable cut in two), as ((lo, hi), (lo, hi)).
+
+    >>> split_box(np.array([0, 0]), np.array([1, 4]))
+    ((array([0, 0]), array([1, 2])), (array([0, 3]), array([1, 4])))
+    """
+    v = int(np.argmax(hi - lo))
+    middle = (lo[v] + hi[v]) // 2
+    halves = []
+    for a, b in ((lo[v], middle), (middle + 1, hi[v])):
+        clo, chi = lo.copy(), hi.copy()
+        clo[v], chi[v] = a, b
+        halves.append((clo, chi))
+    return tuple(halves)
+
+
 def bound_boxes(bound, lo, hi, executor=None, chunk=64):
     """``bound(lo, hi)`` on a batch of boxes, in chunks of ``chunk`` through ``executor.map`` (when
     given and the batch is larger): its lower bounds as floats, its last output (infeasible) as bools.
@@ -106,9 +136,7 @@ def branch_and_bound(sizes, bound, executor=None, batch=256, chunk=64, max_boxes
     >>> r.design, r.objective, r.proven, r.gap, r.evaluated + r.pruned == r.total
     ((3, 0), 3.0, True, 0.0, True)
     """
-    sizes = [int(s) for s in sizes]
-    if not sizes or min(sizes) < 1:
-        raise LedlibError(f"branch_and_bound: every variable needs at least one choice, got sizes {sizes}")
+    sizes = checked_sizes(sizes)
     total = math.prod(sizes)
     best, best_value = None, math.inf
     evaluated = boxes = pruned = 0
@@ -126,18 +154,10 @@ def branch_and_bound(sizes, bound, executor=None, batch=256, chunk=64, max_boxes
         popped = [heapq.heappop(queue) for _ in range(min(batch, len(queue)))]
         keep = [p for p in popped if p[0] < best_value]
         pruned += sum(_size(p[2], p[3]) for p in popped if p[0] >= best_value)
-        children_lo, children_hi = [], []
-        for _, _, lo, hi in keep:
-            v = int(np.argmax(hi - lo))
-            middle = (lo[v] + hi[v]) // 2
-            for a, b in ((lo[v], middle), (middle + 1, hi[v])):
-                clo, chi = lo.copy(), hi.copy()
-                clo[v], chi[v] = a, b
-                children_lo.append(clo)
-                children_hi.append(chi)
-        if not children_lo:
+        children = [half for _, _, lo, hi in keep for half in split_box(lo, hi)]
+        if not children:
             break
-        clo, chi = np.array(children_lo), np.array(children_hi)
+        clo, chi = np.array([c[0] for c in children]), np.array([c[1] for c in children])
         low, infeasible = bound_boxes(bound, clo, chi, executor, chunk)
         boxes += len(clo)
         single = np.all(clo == chi, axis=1)
