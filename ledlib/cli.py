@@ -117,8 +117,7 @@ def run_case(args):
     robot = _load("--robot", load_robot, args.robot)
     workcell = _load("--workcell", load_workcell, args.workcell)
     table = build_case(args.case, robot, workcell, move_time_s=args.move_time)
-    to_stdout = is_standard_output(args.csv)
-    notes = sys.stderr if to_stdout else sys.stdout  # with --csv -, standard output is the CSV alone
+    notes = sys.stderr if is_standard_output(args.csv) else sys.stdout  # with --csv -: the CSV alone
     print(summary(table), file=notes)
     if args.csv is not None:
         (out,) = write_outputs([("--csv", args.csv, write_csv(table, io.StringIO()).getvalue())])
