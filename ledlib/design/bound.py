@@ -1,0 +1,317 @@
+"""A rigorous lower bound of the objective over a box of designs, exact on a single design.
+
+A box gives each variable a range of indices: per link a range of options (sorted by mass per
+metre), of lengths and of placements. The bound takes each length combination inside the box
+(the duty cycles change with it) and the least of their bounds; within one, for every design of
+the box:
+
+* each body mass θ_k lies in ``[lo_k, hi_k]``: a tube between the box's lightest and heaviest
+  option, a carried drive between the lightest and heaviest catalog pair (+ housing) — or the
+  belt's mass where the box also holds the base placement;
+* so each joint torque ``τ(t) = Σ θ_k Y_k(t)`` lies in an interval (interval arithmetic over
+  columns of either sign), and ``|τ(t)|`` is at least the interval's distance from 0; D_jj is at
+  least its value at the least masses. The transmitted torque and the motor torque are increasing
+  in τ at every sample, so the gear's peak and cube-mean torque and the motor's peak and RMS are at
+  least those of the least torque;
+* the checks that grow with the load (:func:`ledlib.sizing.selection` runs them before the time
+  series: gear torques, life, inertia ratio, natural frequency) and the motor's peak, RMS and
+  current-limit torques then rule out pairs: the lightest pair left bounds the drive's mass from
+  below. That raises the least masses; the bound iterates from below (``ROUNDS`` times).
+
+A box is infeasible for sure when a joint has no pair left, or even its most favourable corner
+fails a structural check: stress with the least moments and the strongest section factors,
+the wall with no option passing, deflection and natural frequency with the least masses, the
+stiffest sections and the stiffest pairs left. A single design's box that is not ruled out is
+evaluated exactly (:func:`ledlib.design.evaluate.evaluate_designs`).
+"""
+
+import numpy as np
+
+from ..sizing.checks import _margin
+from ..sizing.duty import time_weights
+from ..sizing.selection import _cheap_feasible, _passes, joint_load
+from .evaluate import G_M_S2, evaluate_designs
+from .problem import range_query
+from .structural import lowest_natural_frequency_rad_s, lumped_compliance, tool_deflection_m
+
+ROUNDS = 3
+#: The lightest candidates per joint whose motor torques are bounded (the rest bound the mass by the next one).
+MOTOR_CANDIDATES = 4
+
+
+def box_bound(problem, lo, hi):
+    """``(lower (B,), infeasible (B,))`` for boxes lo..hi (B, 3n) of ``problem``: the bound of
+    :func:`ledlib.design.search.branch_and_bound`, exact on a single design.
+
+    Examples
+    --------
+    >>> from ledlib.sizing import load_structure
+    >>> from ledlib.design.problem import design_problem
+    >>> from ledlib.design.space import space_from_dict
+    >>> s = load_structure()
+    >>> p = design_problem(s, space_from_dict({}, s), max_deflection_m=0.003)
+    >>> low, infeasible = box_bound(p, np.zeros((1, 12), int), np.zeros((1, 12), int))
+    >>> round(float(low[0]), 3), bool(infeasible[0])
+    (12.431, False)
+    """
+    lo, hi = np.atleast_2d(np.asarray(lo, dtype=int)), np.atleast_2d(np.asarray(hi, dtype=int))
+    low, infeasible = relaxed_bound(problem, lo, hi)
+    single = np.flatnonzero(np.all(lo == hi, axis=1) & ~infeasible)
+    if len(single):
+        exact = evaluate_designs(problem, lo[single])
+        low[single], infeasible[single] = exact.objective, ~exact.feasible
+    return low, infeasible
+
+
+def relaxed_bound(problem, lo, hi):
+    """The relaxation alone (see the module text): a lower bound and infeasible-for-sure, (B,) each."""
+    n = problem.n
+    best = np.full(len(lo), np.inf)
+    for key, geometry in problem.geometry.items():
+        inside = np.all((lo[:, n:2 * n] <= key) & (np.array(key) <= hi[:, n:2 * n]), axis=1)
+        if inside.any() and geometry.trajectories and geometry.reach_m >= 0:
+            rows = np.flatnonzero(inside)
+            best[rows] = np.minimum(best[rows], _scenario(problem, geometry, lo[rows], hi[rows]))
+    return best, ~np.isfinite(best)
+
+
+def _interval(columns, theta_lo, theta_hi):
+    """Least and greatest ``Σ θ_k W_k`` over θ in the box: columns (..., K) against θ (R, K) -> (R, ...)."""
+    flat = columns.reshape(-1, columns.shape[-1])
+    pos, neg = np.maximum(flat, 0.0), np.minimum(flat, 0.0)
+    low, high = theta_lo @ pos.T + theta_hi @ neg.T, theta_hi @ pos.T + theta_lo @ neg.T
+    shape = (len(theta_lo), *columns.shape[:-1])
+    return low.reshape(shape), high.reshape(shape)
+
+
+def _least(low, high):
+    """The signed value of least magnitude in [low, high] (0 where it holds 0)."""
+    return np.where(low > 0, low, np.where(high < 0, high, 0.0))
+
+
+def _placements(problem, lo, hi):
+    """(can be at the joint, can be on the base) per box and joint, each (R, n)."""
+    joint, base = np.zeros(lo.shape, bool), np.zeros(lo.shape, bool)
+    for j, names in enumerate(problem.space.placements):
+        for k, name in enumerate(names):
+            inside = (lo[:, j] <= k) & (k <= hi[:, j])
+            (base if name == "base" else joint)[:, j] |= inside
+    return joint, base
+
+
+def _scenario(problem, geometry, lo, hi):
+    """The bound of boxes (R,) restricted to one length combination (inf: infeasible for sure)."""
+    n, s = problem.n, geometry.structure
+    ol, oh, pl, ph = lo[:, :n], hi[:, :n], lo[:, 2 * n:], hi[:, 2 * n:]
+    R = len(lo)
+    can_joint, can_base = _placements(problem, pl, ph)
+    only_base = can_base & ~can_joint
+    tubes = [np.stack([t.mass_per_m[o[:, i]] * s.lengths_m[i] for i, t in enumerate(problem.tables)], axis=1)
+             for o in (ol, oh)]
+    belts = problem.space.belts
+    belt_kg = np.array([0.0 if b is None else b.mass_kg for b in belts])
+    belt_J = np.array([0.0 if b is None else b.inertia_kgm2 for b in belts])
+    belt_eta = np.array([1.0 if b is None else b.efficiency for b in belts])
+    mass = problem.pairs[0][0].mass_kg
+    d_lo = np.tile(np.nanmin(mass) + problem.housing_kg, (R, 1))
+    d_hi = np.tile(np.nanmax(mass) + problem.housing_kg, (R, 1))
+    allowed = np.zeros((R, n, len(problem.stiffness_Nm_per_rad)), bool)
+    fixed = np.tile([b.mass_kg for b in s.bodies], (R, 1))
+    for _ in range(ROUNDS):
+        tips_lo, tips_hi = np.zeros((R, n)), np.zeros((R, n))
+        for j, seat in enumerate(s.drives):
+            if seat.on_link:
+                tips_lo[:, seat.on_link - 1] += np.minimum(np.where(can_joint[:, j], d_lo[:, j], np.inf),
+                                                           np.where(can_base[:, j], belt_kg[j], np.inf))
+                tips_hi[:, seat.on_link - 1] += np.maximum(np.where(can_joint[:, j], d_hi[:, j], 0.0),
+                                                           np.where(can_base[:, j], belt_kg[j], 0.0))
+        tips_lo[:, -1] += s.payload_kg
+        tips_hi[:, -1] += s.payload_kg
+        theta_lo = np.concatenate([tubes[0], tips_lo, fixed], axis=1)
+        theta_hi = np.concatenate([tubes[1], tips_hi, fixed], axis=1)
+        intervals, D_range, energy = [], [], np.zeros(R)
+        for Y, cycle in zip(geometry.columns, geometry.trajectories, strict=True):
+            t_lo, t_hi = _interval(Y.torque_Nm, theta_lo, theta_hi)  # (R, N, n)
+            belt = belt_J * cycle.qdd  # (N, n): I q̈, exactly where the drive is surely on the base
+            t_lo = t_lo + np.where(only_base[:, None, :], belt, np.where(can_base[:, None, :], np.minimum(belt, 0), 0))
+            t_hi = t_hi + np.where(only_base[:, None, :], belt, np.where(can_base[:, None, :], np.maximum(belt, 0), 0))
+            intervals.append((t_lo, t_hi))
+            d_low, d_high = _interval(Y.inertia_kgm2, theta_lo, theta_hi)
+            D_range.append((d_low + (only_base * belt_J)[:, None, :], d_high + (can_base * belt_J)[:, None, :]))
+            power = np.minimum(t_lo * cycle.qd, t_hi * cycle.qd)
+            eta = np.where(only_base, belt_eta, 1.0)[:, None, :]
+            energy += np.einsum("rnj,n->r", np.maximum(power, 0.0) / eta, time_weights(cycle.t_s))
+        new, cap = np.full((R, n), np.inf), np.full((R, n), np.inf)
+        for j in range(n):
+            for pattern in ((True, False), (False, True), (True, True)):
+                rows = np.flatnonzero((can_joint[:, j] == pattern[0]) & (can_base[:, j] == pattern[1]))
+                if len(rows):
+                    new[rows, j], cap[rows, j], allowed[rows, j] = _lightest(problem, geometry, j, pattern, rows,
+                                                                             intervals, D_range, belt_eta[j])
+        raised, lowered = np.maximum(d_lo, new + problem.housing_kg), np.minimum(d_hi, cap + problem.housing_kg)
+        if np.array_equal(raised, d_lo) and np.array_equal(lowered, d_hi):
+            break
+        d_lo, d_hi = raised, lowered
+    carried = np.array([seat.on_link > 0 for seat in s.drives])
+    arm_drive = np.minimum(np.where(can_joint, d_lo, np.inf), np.where(can_base, belt_kg, np.inf))
+    value = tubes[0].sum(1) + (arm_drive * carried).sum(1) + fixed.sum(1)
+    if problem.objective == "energy":
+        value = energy
+    K = problem.stiffness_Nm_per_rad
+    stiff = np.where(allowed, K, -np.inf).max(axis=2)
+    belt_c = np.array([0.0 if b is None else 1 / b.stiffness_Nm_per_rad for b in belts])
+    fails = ~np.isfinite(d_lo).all(axis=1) | ~np.isfinite(stiff).all(axis=1)
+    stiff = np.where(np.isfinite(stiff), stiff, 1.0)  # (those boxes fail already)
+    fails |= _structure_fails(problem, geometry, ol, oh, theta_lo, theta_hi, tubes[0], tips_lo, fixed,
+                              1 / (1 / stiff + only_base * belt_c))
+    drives = _coupled_drives(problem, geometry, ol, oh, tubes[0], tips_lo, fixed, allowed, can_joint, can_base,
+                             arm_drive, belt_kg, belt_c)
+    if problem.objective == "mass":
+        value = np.maximum(value, tubes[0].sum(1) + drives + fixed.sum(1))
+    return np.where(fails | ~np.isfinite(drives), np.inf, value)
+
+
+def _coupled_drives(problem, geometry, ol, oh, tubes_lo, tips_lo, fixed, allowed, can_joint, can_base, arm_drive,
+                    belt_kg, belt_c):
+    """The least mass the arm's drives and belts can have (R,) with the tool's deflection within its limit.
+
+    The deflection is linear in the joint compliances, ``δ = δ_0 + Σ_j a_j c_j`` (``c_j = 1 / K_j``, plus the belt's
+    on the base), and each joint's pair is one of those ``allowed``: per joint and stiffness level the lightest
+    allowed pair at least that stiff, every combination of levels tried (inf: none keeps δ within the limit).
+    """
+    n, s = problem.n, geometry.structure
+    L = np.tile(s.lengths_m[1:], (len(ol), 1))
+    EI = _greatest_EI(problem, ol, oh)
+    tips = _lumped_tips(s, tips_lo, fixed)
+    pitch = range(1, n)
+    load = (L, EI, G_M_S2 * tubes_lo[:, 1:], G_M_S2 * tips)
+    d0 = tool_deflection_m(*load, np.zeros(L.shape))
+    a = [tool_deflection_m(*load, np.eye(n - 1)[j - 1] + 0 * L) - d0 for j in pitch]
+    K = problem.stiffness_Nm_per_rad
+    levels = np.unique(K[np.isfinite(K)])
+    carried = np.array([seat.on_link > 0 for seat in s.drives])
+    if len(levels) ** (n - 1) > 20_000:  # too many combinations: the drives' least masses alone
+        return (arm_drive * carried).sum(1)
+    mass = problem.pairs[0][0].mass_kg
+    total = np.zeros((len(ol), 1))
+    compliance = np.zeros((len(ol), 1))
+    for j in pitch:  # options of joint j: each level at the joint, or on the base (its stiffest pair)
+        at_level = allowed[:, j, :, None] & (K[None, :, None] >= levels[None, None, :])  # (R, P, z)
+        m = np.where(at_level, mass[None, :, None], np.inf).min(axis=1) + problem.housing_kg[j]  # (R, z)
+        m = np.where(can_joint[:, j, None], m, np.inf) if carried[j] else np.where(can_joint[:, j, None], 0.0, np.inf)
+        stiffest = np.where(allowed[:, j], K, -np.inf).max(axis=1)
+        base = np.where(can_base[:, j], belt_kg[j], np.inf)[:, None]
+        options_m = np.concatenate([m, base], axis=1)
+        options_c = np.concatenate([np.tile(1 / levels, (len(ol), 1)), (1 / stiffest + belt_c[j])[:, None]], axis=1)
+        total = (total[:, :, None] + options_m[:, None, :]).reshape(len(ol), -1)
+        compliance = (compliance[:, :, None] + a[j - 1][:, None, None] * options_c[:, None, :]).reshape(len(ol), -1)
+    ok = d0[:, None] + compliance <= problem.max_deflection_m
+    others = (arm_drive * carried)[:, [0]].sum(1)  # joint 1's drive (on the base in the paper's arm)
+    return np.where(ok, total, np.inf).min(axis=1) + others
+
+
+def _greatest_EI(problem, ol, oh):
+    """The stiffest section's E I in each box, links 2..n (R, n − 1), N·m²."""
+    return np.stack([range_query(problem.tables[i].ranges["EI"], ol[:, i], oh[:, i], np.maximum)
+                     for i in range(1, problem.n)], axis=1)
+
+
+def _lumped_tips(structure, tips, fixed):
+    """The point masses at the distal ends of links 2..n (R, n − 1): tips, and the frozen bodies lumped there."""
+    out = tips[:, 1:].copy()
+    for b, mass in zip(structure.bodies, fixed.T, strict=True):
+        if b.link > 1:
+            out[:, b.link - 2] += mass
+    return out
+
+
+def _transmitted(T, qd, eta):
+    """The torque before a transmission of efficiency ``eta`` (increasing in T at every sample)."""
+    return np.where(T * qd >= 0, T / eta, T * eta)
+
+
+def _lightest(problem, geometry, j, pattern, rows, intervals, D_range, belt_eta):
+    """For joint j and the boxes ``rows``: the lightest pair mass that may drive it (kg; inf: none), the
+    heaviest it may have (the lightest pair sure to pass for every design of the box: the selection
+    never takes a heavier one; inf: none sure), and which pairs may (R', P)."""
+    rules = problem.rules
+    joint, base = pattern
+    pairs = problem.pairs[j][list(problem.space.placements[j]).index("base" if not joint else "joint")]
+    etas = [1.0] * joint + [belt_eta] * base
+    gear = []  # per cycle the gear torque's interval (R', N): over the torques and the placements
+    for (t_lo, t_hi), cycle in zip(intervals, geometry.trajectories, strict=True):
+        qd = cycle.qd[:, j]
+        gear.append((np.min([_transmitted(t_lo[rows, :, j], qd, e) for e in etas], axis=0),
+                     np.max([_transmitted(t_hi[rows, :, j], qd, e) for e in etas], axis=0)))
+    unit = np.eye(problem.n)[j]
+    loads = [joint_load(j, geometry.trajectories, [f(lo, hi)[..., None] * unit for lo, hi in gear],
+                     [D[side][rows] for D in D_range], 1.0)
+             for side, f in ((0, _least), (1, lambda lo, hi: np.maximum(np.abs(lo), np.abs(hi))))]
+    order = np.argsort(pairs.mass_kg, kind="stable")
+    mass = pairs.mass_kg[order]
+    ok, sure = (_cheap_feasible(load, pairs, rules)[:, order] for load in loads)  # (R', P), by mass
+    sure &= ~(pairs.drive["electrical_model"] | pairs.drive["derates"])[order][None, :]  # monotone checks only
+    found = []
+    for side, mask in enumerate((ok, sure)):
+        ranked = np.argsort(~mask, axis=1, kind="stable")[:, :MOTOR_CANDIDATES + 1]
+        valid = np.arange(ranked.shape[1])[None, :] < mask.sum(axis=1)[:, None]
+        c = min(MOTOR_CANDIDATES, ranked.shape[1])
+        passes = valid[:, :c] & _motor_passes(loads[0], gear, pairs, order[ranked[:, :c]], rules, side)
+        np.put_along_axis(mask, ranked[:, :c], passes, axis=1)
+        first = np.where(passes, mass[ranked[:, :c]], np.inf).min(axis=1)
+        beyond = np.where(valid[:, c], mass[ranked[:, c]], np.inf) if ranked.shape[1] > c else np.inf
+        found.append(np.minimum(first, beyond) if side == 0 else first)
+    ok &= mass[None, :] <= found[1][:, None] + 1e-12
+    unsorted = np.empty_like(ok)
+    unsorted[:, order] = ok
+    return found[0], found[1], unsorted
+
+
+def _motor_passes(load, gear, pairs, index, rules, greatest=False):
+    """Whether pairs ``index`` (R, c) pass the motor's peak, RMS and current-limit checks at every design's
+    least motor torque — or, ``greatest``, at its greatest (then every design of the box passes them).
+
+    The motor torque ``T_m = T_g / (N η) (or T_g η / N driven back) + (J_m + J_in) N q̈ + T_f sign q̇``
+    grows with the gear torque at every sample, so over the gear torque's interval it lies in
+    ``[T_m(T_g,lo), T_m(T_g,hi)]``: the distance of that interval from 0 bounds |T_m| from below, its
+    farther end from above, and so their peaks and RMS.
+    """
+    N, eta, J = (x[..., None] for x in (pairs.ratio[index], pairs.efficiency[index], pairs.inertia_kgm2[index]))
+    rms, top = np.zeros(index.shape), np.zeros(index.shape)
+    for (g_lo, g_hi), (_, qd, qdd, w, hold, _) in zip(gear, load.cycles, strict=True):
+        extra = J * N * qdd + rules.motor_friction_Nm * np.sign(qd)
+        low, high = ((np.where(g[:, None, :] * qd >= 0, 1 / (N * eta), eta / N) * g[:, None, :] + extra)
+                     for g in (g_lo, g_hi))
+        size = np.maximum(np.abs(low), np.abs(high)) if greatest else np.maximum(0.0, np.maximum(low, -high))
+        Tm = np.where(hold, 0.0, size)
+        top = np.maximum(top, Tm.max(axis=-1))
+        rms = np.maximum(rms, np.sqrt((Tm**2) @ w / w.sum()))
+    ts, ok = rules.torque_safety, np.ones(index.shape, bool)
+    for key, need in (("motor_rms_torque", rms), ("motor_peak_torque", top), ("drive_current_limit", top)):
+        margin = _margin(pairs.limits[key][index], ts * need)
+        ok &= _passes({key: {"margin": margin, "known": pairs.known[key][index]}}, key, rules)
+    return ok
+
+
+def _structure_fails(problem, geometry, ol, oh, theta_lo, theta_hi, tubes_lo, tips_lo, fixed, stiff):
+    """Boxes (R,) whose most favourable corner fails a structural check (see the module text)."""
+    n = problem.n
+    least = np.zeros((len(ol), n, 3))
+    for M in geometry.moments:  # (N, n, 3, K)
+        low, high = _interval(M.moment_Nm, theta_lo, theta_hi)
+        least = np.maximum(least, np.abs(_least(low, high)).max(axis=1))
+    fails = np.zeros(len(ol), bool)
+    for i, t in enumerate(problem.tables):
+        f = [range_query(t.ranges[k], ol[:, i], oh[:, i], np.minimum) for k in range(4)]
+        Mh, Ml, T = least[:, i, 0], least[:, i, 1], least[:, i, 2]
+        fails |= np.hypot(Mh * f[0] + Ml * f[1], np.sqrt(3) * T * f[2]) > 1
+        fails |= T * f[3] > 1
+        fails |= t.ranges["wall_ok"][oh[:, i] + 1] - t.ranges["wall_ok"][ol[:, i]] == 0
+    s = geometry.structure
+    L = np.tile(s.lengths_m[1:], (len(ol), 1))
+    EI = _greatest_EI(problem, ol, oh)
+    tips = _lumped_tips(s, tips_lo, fixed)
+    K = stiff[:, 1:]
+    fails |= tool_deflection_m(L, EI, G_M_S2 * tubes_lo[:, 1:], G_M_S2 * tips, 1 / K) > problem.max_deflection_m
+    frequency = lowest_natural_frequency_rad_s(L, tubes_lo[:, 1:], tips, lumped_compliance(L, EI, K))
+    return fails | (frequency < problem.frequency_rad_s)
