@@ -16,6 +16,7 @@ import threading
 
 from .control.command import HELP as CONTROL_HELP
 from .course.command import HELP as COURSE_HELP
+from .design import command as design_command
 from .errors import LedlibError
 from .model.command import HELP as ROBOT_HELP
 from .sizing.command import HELP as SIZE_HELP
@@ -26,7 +27,7 @@ exit status:
   0        done
   2        a bad argument or file (one line "error: ..." on standard error)
   3        size: some joint has no feasible pair (the outputs are written; the CSV's
-           infeasible_reason says why)
+           infeasible_reason says why); design: no design of the space is feasible
   130      interrupted by Ctrl-C
   128+N    stopped by signal N: 143 SIGTERM, 129 SIGHUP, 141 SIGPIPE (standard output closed)
 """
@@ -274,6 +275,8 @@ COMMANDS = {
                 add_control_arguments, run_control),
     "course": ("exercises: student copies of the notebooks, and grading them", COURSE_HELP, add_course_arguments,
                run_course),
+    "design": ("the proven lightest arm of a design space, its drives sized", design_command.HELP,
+               design_command.add_arguments, design_command.run),
     "robot": ("a robot TOML or URDF: its chain, DH table and link bodies; --toml writes it", ROBOT_HELP,
               add_robot_arguments, run_robot),
     "size": ("actuator sizing: requirements, motor + gear per joint, margins, report", SIZE_HELP,

@@ -20,11 +20,12 @@ SECTIONS = ["SHS 40x40x2 EN 10219", "SHS 60x60x3 EN 10219", "SHS 80x80x4 EN 1021
 
 @pytest.fixture(scope="module")
 def small():
-    """Three steel sections or a CFRP tube per link, two upper-arm lengths, joint 4 at its joint or on the base."""
+    """Steel sections or a CFRP tube per link, two upper-arm lengths, joint 4 at its joint or on the base."""
     structure = load_structure()
     cfrp = {"materials": ["cfrp_quasi_isotropic"], "section": "box_tube", "outer_m": [0.05, 0.05], "step_m": 0.01,
             "wall_m": [0.002, 0.002], "wall_step_m": 0.001}
-    links = [{"sections": SECTIONS} | cfrp for _ in range(4)]
+    links = [{"sections": SECTIONS[:2]}, {"sections": SECTIONS} | cfrp, {"sections": SECTIONS[1:]},
+             {"sections": SECTIONS[:1]} | cfrp]
     links[1] |= {"length_m": [0.35, 0.4], "length_step_m": 0.05}
     joints = [{"joint": 4, "placements": ["joint", "base"], "belt_efficiency": 0.95, "belt_mass_kg": 0.3,
                "belt_inertia_kgm2": 1e-4, "belt_stiffness_Nm_per_rad": 2e4}]

@@ -16,7 +16,7 @@ at its distal end (conservative for both).
 
 import itertools
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -25,6 +25,7 @@ from ..errors import LedlibError
 from ..sizing.checks import Rules
 from ..sizing.drive_limits import DriveRules
 from ..sizing.model import load_columns
+from ..sizing.seats import series_pairs
 from ..sizing.trajectory import trajectory_from_case
 from ..workcell import load_workcell
 from .loads import moment_columns
@@ -183,13 +184,6 @@ def _geometry(structure, lengths, workcell, move_time_s):
                     reach)
 
 
-def _joint_pairs(pairs, belt):
-    if belt is None:
-        return pairs
-    k = pairs.drive["stiffness_Nm_per_rad"]
-    return replace(pairs, drive=pairs.drive | {"stiffness_Nm_per_rad": 1 / (1 / k + 1 / belt.stiffness_Nm_per_rad)})
-
-
 def design_problem(structure, space, pairs=None, rules=None, workcell=None, move_time_s=None, objective="mass",
                    max_deflection_m=MAX_DEFLECTION_M, materials="data/materials.csv"):
     """The :class:`DesignProblem` of a sizing ``structure`` and its design ``space``.
@@ -237,7 +231,8 @@ def design_problem(structure, space, pairs=None, rules=None, workcell=None, move
     geometry = {index: _geometry(structure, [space.lengths_m[i][k] for i, k in enumerate(index)], workcell,
                                  move_time_s)
                 for index in itertools.product(*(range(len(v)) for v in space.lengths_m))}
-    joint_pairs = tuple(tuple(_joint_pairs(pairs, belt if p == "base" else None) for p in placements)
+    joint_pairs = tuple(tuple(series_pairs(pairs, belt.stiffness_Nm_per_rad if p == "base" else math.inf)
+                              for p in placements)
                         for placements, belt in zip(space.placements, space.belts, strict=True))
     return DesignProblem(structure, space, rules, joint_pairs, tables, geometry, objective, float(max_deflection_m),
                          drive_rules.frequency_multiple * drive_rules.bandwidth_rad_s,

@@ -233,7 +233,8 @@ def space_from_dict(table, structure, source="design", sections=DEFAULT_SECTIONS
         if links:
             o, ls = _link(links[i], f"{where} links {i + 1}", catalog, known, structure.lengths_m[i])
         else:
-            o = (LinkOption(structure.material.name, structure.sections[i], "as in [sizing]"),)
+            own = structure.link_materials[i] if structure.link_materials else structure.material
+            o = (LinkOption(own.name, structure.sections[i], "as in [sizing]"),)
             ls = (structure.lengths_m[i],)
         options.append(o)
         lengths.append(ls)

@@ -14,6 +14,7 @@ from .alternatives import runner_ups
 from .checks import Rules, pair_table
 from .duty import FIGURES, envelope
 from .model import load_columns
+from .seats import series_pairs
 from .selection import JointSelection, describe, joint_load, requirements_of, select_pairs, selectable, why_infeasible
 from .trajectory import trajectory_from_case
 
@@ -122,8 +123,10 @@ def size_variants(structure, trajectories, pairs, rules, density_kg_m3=None, pay
         drive = np.tile(structure.assumed_drive_kg(), (V, 1))
         housing = np.array([d.housing_kg for d in structure.drives])
         eta = structure.efficiencies()
+        belt = np.array([d.transmission_inertia_kgm2 for d in structure.drives])  # pulleys on the joint side
     else:
-        drive, housing, eta = np.zeros((V, n)), np.zeros(n), np.ones(n)
+        drive, housing, eta, belt = np.zeros((V, n)), np.zeros(n), np.ones(n), np.zeros(n)
+    joint_pairs = seat_pairs(pairs, structure, n)
     choice, tight = np.full((V, n), -1), np.full((V, n), np.nan)
     figures = {name: np.full((V, n), np.nan) for name in FIGURES}
     history, drives = [], [drive.copy()]
@@ -138,13 +141,13 @@ def size_variants(structure, trajectories, pairs, rules, density_kg_m3=None, pay
         else:
             theta = np.ones((len(rows), 1))
         with np.errstate(over="ignore", invalid="ignore"):  # a torque too large is said next, naming its cycle
-            torques = [c.torques(theta) for c in columns]
-            inertias = [c.inertias(theta) for c in columns]
+            torques = [c.torques(theta) + belt * t.qdd for c, t in zip(columns, trajectories, strict=True)]
+            inertias = [c.inertias(theta) + belt for c in columns]
         _check_loads(trajectories, torques, inertias, eta, drive[rows] if feedback else None,
                      getattr(structure, "source", ""), "the catalog's gear + motor + housing" if history else
                      "the robot file's assumed_kg")
         loads = [joint_load(j, trajectories, torques, inertias, eta[j]) for j in range(n)]
-        picked = np.array([select_pairs(load, pairs, rules) for load in loads])  # (n, 2, V_rows)
+        picked = np.array([select_pairs(load, p, rules) for load, p in zip(loads, joint_pairs, strict=True)])
         new_choice = picked[:, 0].T.astype(int)
         worst = envelope(requirements_of(trajectories, torques, inertias))
         for name in FIGURES:
@@ -169,6 +172,13 @@ def size_variants(structure, trajectories, pairs, rules, density_kg_m3=None, pay
         converged[:] = True
     return VariantsResult(choice=choice, tightest_margin=tight, drive_kg=drive, figures=figures, rounds=rounds,
                           converged=converged, history=np.array(history), drive_history=np.array(drives), last=last)
+
+
+def seat_pairs(pairs, structure, n):
+    """Per joint the pairs its seat sees (a transmission's stiffness in series with the gear's)."""
+    if structure is None:
+        return [pairs] * n
+    return [series_pairs(pairs, d.transmission_stiffness_Nm_per_rad) for d in structure.drives]
 
 
 def _check_loads(trajectories, torques, inertias, eta, drive_kg, source, drives_from):
@@ -292,18 +302,19 @@ def size_arm(structure, trajectories, catalog, rules=None, robot=None, max_round
     found = size_variants(structure, trajectories, pairs, rules, columns=columns, robot=robot, max_rounds=max_rounds)
     housing = [0.0] * trajectories[0].n if structure is None else [d.housing_kg for d in structure.drives]
     selections, series, alternatives = [], [], []
-    for j, load in enumerate(found.last["loads"]):
+    for j, (load, seen) in enumerate(zip(found.last["loads"], seat_pairs(pairs, structure, trajectories[0].n),
+                                          strict=True)):
         p = int(found.choice[0, j])
         if p < 0:
-            reason = why_infeasible(load, pairs, rules, j + 1)
+            reason = why_infeasible(load, seen, rules, j + 1)
             selections.append(JointSelection(j + 1, False, "", "", np.nan, np.nan, float(found.drive_kg[0, j]),
                                              np.nan, np.nan, np.nan, np.nan, np.nan, "", (), reason))
             series.append(())
             alternatives.append(())
             continue
-        selections.append(describe(load, pairs, p, rules, j + 1, housing[j]))
-        alternatives.append(tuple(runner_ups(load, pairs, rules, p)))
-        series.append(_series(load, pairs, p, rules, trajectories))
+        selections.append(describe(load, seen, p, rules, j + 1, housing[j]))
+        alternatives.append(tuple(runner_ups(load, seen, rules, p)))
+        series.append(_series(load, seen, p, rules, trajectories))
     rounds, converged = int(found.rounds[0]), bool(found.converged[0])
     if structure is None:
         status = "one round: the robot file has no [sizing] table, so the drives' masses are not fed back"

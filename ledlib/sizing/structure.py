@@ -42,6 +42,7 @@ from ..errors import LedlibError
 from ..fields import file_number
 from ..model.inertia import mass_properties, pseudo_inertia, rod
 from .catalog import DEFAULT_MATERIALS, Material, material
+from .seats import DriveSeat  # noqa: F401 (a part of this model, in a module of its own)
 
 #: The largest payload a sizing takes, kg (``python -m ledlib size --payload`` too): far past any drive in a
 #: catalog, and far from where the torques' squares and cubes leave the floats.
@@ -108,23 +109,6 @@ class Section:
 
 
 @dataclass(frozen=True)
-class DriveSeat:
-    """Where joint ``joint``'s drive sits: on the distal end of link ``on_link`` (0: the base).
-
-    ``assumed_kg`` is the drive mass the lumped model assumes (round 0 of the selection);
-    ``housing_kg`` is added to a catalog gear + motor (housing, bearings, encoder, brake: an
-    allowance, not a catalog figure); ``transmission_efficiency`` < 1 for a belt or cable stage
-    between a relocated drive and its joint (1:1 on the joint coordinate).
-    """
-
-    joint: int
-    on_link: int
-    assumed_kg: float
-    housing_kg: float
-    transmission_efficiency: float = 1.0
-
-
-@dataclass(frozen=True)
 class FixedBody:
     """A point mass fixed on link ``link`` (from 1), ``along_m`` from its proximal joint, kg."""
 
@@ -151,6 +135,8 @@ class Structure:
     axes : tuple of str
         Direction of each rod from its frame origin (``"-x"``...).
     material : Material
+    link_materials : tuple of Material
+        Per link, where the links differ (empty: every link is ``material``).
     drives : tuple of DriveSeat
         One per joint, joint 1 first.
     bodies : tuple of FixedBody
@@ -167,6 +153,7 @@ class Structure:
     drives: tuple
     bodies: tuple = ()
     payload_kg: float = 0.0
+    link_materials: tuple = ()
 
     @property
     def n(self):
@@ -181,8 +168,8 @@ class Structure:
         >>> s.tube_masses_kg().round(4).tolist()
         [2.9549, 2.4365, 1.4175, 0.3629]
         """
-        return np.array([self.material.density_kg_m3 * s.area_m2 * length
-                         for s, length in zip(self.sections, self.lengths_m, strict=True)])
+        return np.array([m.density_kg_m3 * s.area_m2 * length for s, length, m in zip(
+            self.sections, self.lengths_m, self.link_materials or (self.material,) * self.n, strict=True)])
 
     def assumed_drive_kg(self):
         """The drive masses the file assumes, kg (n,), joint 1 first.
@@ -243,9 +230,10 @@ class Structure:
         """
         drive_kg = np.atleast_2d(np.asarray(drive_kg, dtype=float))
         V = len(drive_kg)
-        density = np.full(V, self.material.density_kg_m3) if density_kg_m3 is None else np.asarray(density_kg_m3)
         payload = np.full(V, self.payload_kg) if payload_kg is None else np.asarray(payload_kg, dtype=float)
-        volume = self.tube_masses_kg() / self.material.density_kg_m3
+        volume = np.array([s.area_m2 * length for s, length in zip(self.sections, self.lengths_m, strict=True)])
+        tubes = np.tile(self.tube_masses_kg(), (V, 1)) if density_kg_m3 is None else \
+            np.asarray(density_kg_m3, dtype=float)[:, None] * volume
         seats = np.zeros((self.n, self.n))  # [link, joint] = 1 where joint's drive sits on link
         for seat in self.drives:
             if seat.on_link:
@@ -253,7 +241,7 @@ class Structure:
         tips = drive_kg @ seats.T
         tips[:, -1] += payload
         fixed = np.tile([b.mass_kg for b in self.bodies], (V, 1))
-        return np.concatenate([density[:, None] * volume, tips, fixed], axis=1)
+        return np.concatenate([tubes, tips, fixed], axis=1)
 
     def efficiencies(self):
         """Transmission efficiency between each drive and its joint (n,); 1 for a drive at its joint.
@@ -291,7 +279,7 @@ class Structure:
         [8.591, 7.084, 4.121, 1.055]
         """
         new = name_or_material if isinstance(name_or_material, Material) else material(name_or_material, path)
-        return replace(self, material=new)
+        return replace(self, material=new, link_materials=())
 
     def with_payload(self, payload_kg):
         """A payload at the tool point, kg (replacing any payload set before).

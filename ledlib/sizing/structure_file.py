@@ -4,6 +4,8 @@ The table's layout is in :mod:`ledlib.sizing.structure`. Every error names the f
 (``[sizing] drives 3``) and the field, through :func:`ledlib.fields.file_number`.
 """
 
+import math
+
 from ..errors import LedlibError
 from ..fields import file_fields, file_number, file_value
 from ..files import read_toml
@@ -16,7 +18,7 @@ def _section(entry, where):
     if not isinstance(entry, dict):
         raise LedlibError(f"{where}: expected a table of section fields, got {entry!r}")
     kind = file_value(entry, "section", where, str, choices=tuple(SECTIONS))
-    file_fields(entry, where, ("section", *SECTIONS[kind]), ("note",))
+    file_fields(entry, where, ("section", *SECTIONS[kind]), ("note", "material"))
     file_value(entry, "note", where, str, "")
     dims = {key: file_number(entry, key, where, positive=True, maximum=MAX_LENGTH_M) for key in SECTIONS[kind]}
     if "wall_m" in dims:
@@ -27,15 +29,20 @@ def _section(entry, where):
 
 
 def _drive(entry, where, n):
-    file_fields(entry, where, ("joint", "on_link", "assumed_kg", "housing_kg"), ("transmission_efficiency", "note"))
+    file_fields(entry, where, ("joint", "on_link", "assumed_kg", "housing_kg"),
+                ("transmission_efficiency", "transmission_inertia_kgm2", "transmission_stiffness_Nm_per_rad", "note"))
     joint, on_link = (file_number(entry, key, where, minimum=0, integer=True) for key in ("joint", "on_link"))
     if on_link > n:
         raise LedlibError(f"{where}: field 'on_link': {entry['on_link']!r} is not 0 (the base) or a link 1..{n}")
     eta = file_number(entry, "transmission_efficiency", where, positive=True, maximum=1.0) \
         if "transmission_efficiency" in entry else 1.0
     file_value(entry, "note", where, str, "")
+    inertia = file_number(entry, "transmission_inertia_kgm2", where, minimum=0.0, maximum=1000.0) \
+        if "transmission_inertia_kgm2" in entry else 0.0
+    stiffness = file_number(entry, "transmission_stiffness_Nm_per_rad", where, positive=True, maximum=1e12) \
+        if "transmission_stiffness_Nm_per_rad" in entry else math.inf
     return DriveSeat(joint, on_link, file_number(entry, "assumed_kg", where, minimum=0.0),
-                     file_number(entry, "housing_kg", where, minimum=0.0), eta)
+                     file_number(entry, "housing_kg", where, minimum=0.0), eta, inertia, stiffness)
 
 
 def _fixed_body(entry, where, lengths):
@@ -60,8 +67,9 @@ def structure_from_dict(doc, source="robot", materials=DEFAULT_MATERIALS):
     >>> import tomllib
     >>> from ledlib.files import resolve
     >>> doc = tomllib.loads(resolve("data/robots/paper_arm.toml").read_text())
-    >>> structure_from_dict(doc, "arm.toml").drives[2]
-    DriveSeat(joint=3, on_link=2, assumed_kg=2.6, housing_kg=0.5, transmission_efficiency=1.0)
+    >>> structure_from_dict(doc, "arm.toml").drives[2]  # doctest: +NORMALIZE_WHITESPACE
+    DriveSeat(joint=3, on_link=2, assumed_kg=2.6, housing_kg=0.5, transmission_efficiency=1.0,
+              transmission_inertia_kgm2=0.0, transmission_stiffness_Nm_per_rad=inf)
     >>> doc["sizing"]["links"][0]["wall_m"] = -0.006
     >>> structure_from_dict(doc, "arm.toml")
     Traceback (most recent call last):
@@ -97,8 +105,10 @@ def structure_from_dict(doc, source="robot", materials=DEFAULT_MATERIALS):
     name = table.get("material")
     if not isinstance(name, str):
         raise LedlibError(f"{where}: field 'material': {name!r} is not a material name")
+    own = [file_value(e, "material", f"{where} links {i}", str, name) for i, e in enumerate(table["links"], start=1)]
+    per_link = tuple(material(m, materials) for m in own) if set(own) != {name} else ()
     return Structure(robot=robot, source=source, sections=sections, lengths_m=tuple(lengths), axes=tuple(axes),
-                     material=material(name, materials), drives=drives, bodies=bodies)
+                     material=material(name, materials), drives=drives, bodies=bodies, link_materials=per_link)
 
 
 def load_structure(path="data/robots/paper_arm.toml", materials=DEFAULT_MATERIALS):

@@ -1,0 +1,122 @@
+"""The proven optimum of a design problem, and its description: text, robot TOML and CSV rows.
+
+:func:`solve` runs :func:`ledlib.design.search.branch_and_bound` with :func:`ledlib.design.bound.box_bound`
+(a module-level function bound to the problem by :func:`functools.partial`, so it pickles to a
+Dask worker); :func:`describe` re-sizes the optimum with :func:`ledlib.sizing.arm.size_arm`
+itself — the drives it prints, and every check's margin, are the sizing's.
+"""
+
+import functools
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import LedlibError
+from .bound import box_bound
+from .evaluate import STRUCTURAL, evaluate_designs
+from .result import design_structure, design_toml
+from .search import branch_and_bound
+
+
+@dataclass(frozen=True)
+class Optimum:
+    """What :func:`solve` found: the design (3n indices, None if none is feasible), its objective,
+    the search's counts (``total`` designs, ``evaluated``, ``pruned``, ``boxes``), ``gap``, ``proven``
+    and the wall time, s."""
+
+    design: tuple
+    objective: float
+    total: int
+    evaluated: int
+    pruned: int
+    boxes: int
+    gap: float
+    proven: bool
+    seconds: float
+
+
+def solve(problem, executor=None, max_boxes=10_000_000):
+    """The proven optimum of ``problem`` (an :class:`Optimum`); ``executor`` runs batches of boxes.
+
+    >>> from ledlib.sizing import load_structure
+    >>> from ledlib.design.problem import design_problem
+    >>> from ledlib.design.space import space_from_dict
+    >>> s = load_structure()
+    >>> found = solve(design_problem(s, space_from_dict({}, s)))
+    >>> found.design, round(found.objective, 3), found.proven, found.total
+    ((0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0), 12.431, True, 1)
+    """
+    start = time.perf_counter()
+    r = branch_and_bound(problem.sizes, functools.partial(box_bound, problem), executor=executor, max_boxes=max_boxes)
+    return Optimum(r.design, r.objective, r.total, r.evaluated, r.pruned, r.boxes, r.gap, r.proven,
+                   time.perf_counter() - start)
+
+
+def describe(problem, found, catalog, robot_path):
+    """``(text, toml, csv)`` of the optimum: the printed summary, the robot file, the rows.
+
+    The drives are re-sized by :func:`ledlib.sizing.arm.size_arm` on the design's Structure (the
+    sizing's every check and margin); it must choose what the evaluation chose.
+    """
+    from ..sizing import report
+    from ..sizing.arm import size_arm
+    from .command import csv_text
+
+    design = np.array([found.design])
+    e = evaluate_designs(problem, design)
+    structure = design_structure(problem, design, e.drive_kg[0])
+    geometry = problem.geometry[tuple(int(i) for i in problem.split(design)[1][0])]
+    sized = size_arm(structure, list(geometry.trajectories), catalog, problem.rules)
+    if [s.gear for s in sized.selections] != [str(problem.pairs[j][0].gear[c]) for j, c in enumerate(e.choice[0])]:
+        raise LedlibError("design: the sizing re-sized the optimum to other drives than its evaluation chose")
+    options, _, placements = problem.split(design)
+    lines = [f"the {'lightest' if problem.objective == 'mass' else 'least-energy'} design of {problem.space.source}: "
+             f"{'proven (gap 0)' if found.proven else f'not proven: gap {found.gap:.4g}'}; {found.total:,} designs, "
+             f"{found.evaluated:,} evaluated, {found.pruned:,} pruned, {found.boxes:,} boxes in {found.seconds:.1f} s",
+             f"moving mass {e.moving_mass_kg[0]:.4f} kg (links, carried drives, belts, frozen bodies)"
+             + (f"; energy per cycle {found.objective:.4g} J" if problem.objective == "energy" else ""), "", "links:"]
+    rows = []
+    tubes = structure.tube_masses_kg()
+    for i in range(problem.n):
+        o = problem.tables[i].options[options[0, i]]
+        margins = ", ".join(f"{k} {e.margins[k][0, i]:+.3g}" for k in STRUCTURAL[:3])
+        lines.append(f"  link {i + 1}: {o.material}, {o.section.describe()} ({o.label}), length "
+                     f"{structure.lengths_m[i]:g} m, {tubes[i]:.4f} kg; margins {margins}")
+        rows.append({"row": "link", "number": i + 1, "material": o.material, "section": o.section.describe(),
+                     "length_m": structure.lengths_m[i], "tube_mass_kg": tubes[i]})
+    lines.append("joints:")
+    for j, sel in enumerate(sized.selections):
+        place = problem.space.placements[j][placements[0, j]]
+        lines.append(f"  joint {j + 1}: drive {'on the base (belt)' if place == 'base' else 'at the joint'}, "
+                     f"{sel.gear} + {sel.motor}, {sel.drive_mass_kg:.4f} kg; tightest {sel.tightest_check} "
+                     f"{sel.tightest_margin:+.3g}")
+        rows.append({"row": "joint", "number": j + 1, "placement": place, "gear": sel.gear, "motor": sel.motor,
+                     "drive_mass_kg": sel.drive_mass_kg, "tightest_margin": sel.tightest_margin,
+                     "tightest_check": sel.tightest_check})
+    arm = {k: float(e.margins[k][0]) for k in STRUCTURAL[3:]}
+    lines += [f"arm: tool deflection {e.deflection_m[0] * 1000:.4g} mm (limit {problem.max_deflection_m * 1000:g}), "
+              f"lowest natural frequency {e.frequency_rad_s[0]:.4g} rad/s (at least {problem.frequency_rad_s:g}), "
+              f"reach margin {arm['reach']:.4g} m; margins " + ", ".join(f"{k} {v:+.3g}" for k, v in arm.items()),
+              f"binding: {binding(e, sized)}", "", report.summary(sized)]
+    for row in rows:
+        row["moving_mass_kg"] = float(e.moving_mass_kg[0])
+    header = (f"A design found by python -m ledlib design in {problem.space.source} from {robot_path}:\n"
+              f"moving mass {e.moving_mass_kg[0]:.4f} kg; {'proven optimum' if found.proven else 'not proven'}.\n"
+              "The [[links]] masses are the source file's lumped model; [sizing] is the design "
+              "(python -m ledlib size reads it).")
+    return "\n".join(lines), design_toml(robot_path, structure, header), csv_text(rows)
+
+
+def binding(evaluation, sized):
+    """The tightest checks, in words: each joint's drive check and the smallest structural margin.
+
+    >>> from types import SimpleNamespace as N
+    >>> e = N(margins={"yield": np.array([[3.0]]), "deflection": np.array([0.1])})
+    >>> binding(e, N(selections=[N(joint=2, tightest_check="gear_life", tightest_margin=0.05)]))
+    'joint 2 gear_life +0.05; deflection +0.1'
+    """
+    drives = [f"joint {s.joint} {s.tightest_check} {s.tightest_margin:+.3g}" for s in sized.selections]
+    structural = {k: float(np.nanmin(v[0])) for k, v in evaluation.margins.items()}
+    key = min(structural, key=structural.get)
+    return "; ".join([*drives, f"{key} {structural[key]:+.3g}"])
