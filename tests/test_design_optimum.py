@@ -18,8 +18,8 @@ from ledlib.sizing.catalogs import load_catalogs
 SECTIONS = ["SHS 40x40x2 EN 10219", "SHS 60x60x3 EN 10219", "SHS 80x80x4 EN 10210"]
 
 
-@pytest.fixture(scope="module")
-def small():
+@pytest.fixture(scope="module", params=["mass", "energy"])
+def small(request):
     """Steel sections or a CFRP tube per link, two upper-arm lengths, joint 4 at its joint or on the base."""
     structure = load_structure()
     cfrp = {"materials": ["cfrp_quasi_isotropic"], "section": "box_tube", "outer_m": [0.05, 0.05], "step_m": 0.01,
@@ -30,7 +30,7 @@ def small():
     joints = [{"joint": 4, "placements": ["joint", "base"], "belt_efficiency": 0.95, "belt_mass_kg": 0.3,
                "belt_inertia_kgm2": 1e-4, "belt_stiffness_Nm_per_rad": 2e4}]
     space = space_from_dict({"links": links, "joints": joints}, structure)
-    return design_problem(structure, space, max_deflection_m=0.004)
+    return design_problem(structure, space, max_deflection_m=0.004, objective=request.param)
 
 
 def test_the_paper_arm_as_given_is_sized_as_the_sizing_sizes_it():

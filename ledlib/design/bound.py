@@ -28,8 +28,7 @@ evaluated exactly (:func:`ledlib.design.evaluate.evaluate_designs`).
 import numpy as np
 
 from ..sizing.checks import _margin
-from ..sizing.duty import time_weights
-from ..sizing.selection import _cheap_feasible, _passes, joint_load
+from ..sizing.selection import JointLoad, _cheap_feasible, _passes
 from .evaluate import G_M_S2, evaluate_designs
 from .problem import range_query
 from .structural import lowest_natural_frequency_rad_s, lumped_compliance, tool_deflection_m
@@ -69,18 +68,19 @@ def relaxed_bound(problem, lo, hi):
     best = np.full(len(lo), np.inf)
     for key, geometry in problem.geometry.items():
         inside = np.all((lo[:, n:2 * n] <= key) & (np.array(key) <= hi[:, n:2 * n]), axis=1)
-        if inside.any() and geometry.trajectories and geometry.reach_m >= 0:
+        if inside.any() and geometry.blocks and geometry.reach_m >= 0:
             rows = np.flatnonzero(inside)
             best[rows] = np.minimum(best[rows], _scenario(problem, geometry, lo[rows], hi[rows]))
     return best, ~np.isfinite(best)
 
 
-def _interval(columns, theta_lo, theta_hi):
-    """Least and greatest ``Σ θ_k W_k`` over θ in the box: columns (..., K) against θ (R, K) -> (R, ...)."""
-    flat = columns.reshape(-1, columns.shape[-1])
-    pos, neg = np.maximum(flat, 0.0), np.minimum(flat, 0.0)
-    low, high = theta_lo @ pos.T + theta_hi @ neg.T, theta_hi @ pos.T + theta_lo @ neg.T
-    shape = (len(theta_lo), *columns.shape[:-1])
+def _interval(ranges, theta_lo, theta_hi):
+    """Least and greatest ``Σ θ_k W_k`` over θ in the box (θ >= 0) and over a block, whose columns lie in
+    ``ranges = (min, max)`` (..., K): against θ (R, K) -> two (R, ...) arrays."""
+    low_w, high_w = (r.reshape(-1, r.shape[-1]) for r in ranges)
+    low = theta_lo @ np.maximum(low_w, 0.0).T + theta_hi @ np.minimum(low_w, 0.0).T
+    high = theta_hi @ np.maximum(high_w, 0.0).T + theta_lo @ np.minimum(high_w, 0.0).T
+    shape = (len(theta_lo), *ranges[0].shape[:-1])
     return low.reshape(shape), high.reshape(shape)
 
 
@@ -130,17 +130,19 @@ def _scenario(problem, geometry, lo, hi):
         theta_lo = np.concatenate([tubes[0], tips_lo, fixed], axis=1)
         theta_hi = np.concatenate([tubes[1], tips_hi, fixed], axis=1)
         intervals, D_range, energy = [], [], np.zeros(R)
-        for Y, cycle in zip(geometry.columns, geometry.trajectories, strict=True):
-            t_lo, t_hi = _interval(Y.torque_Nm, theta_lo, theta_hi)  # (R, N, n)
-            belt = belt_J * cycle.qdd  # (N, n): I q̈, exactly where the drive is surely on the base
-            t_lo = t_lo + np.where(only_base[:, None, :], belt, np.where(can_base[:, None, :], np.minimum(belt, 0), 0))
-            t_hi = t_hi + np.where(only_base[:, None, :], belt, np.where(can_base[:, None, :], np.maximum(belt, 0), 0))
+        for blocks in geometry.blocks:
+            t_lo, t_hi = _interval(blocks.torque, theta_lo, theta_hi)  # (R, nb, n)
+            belt = [belt_J * q for q in blocks.qdd]  # I q̈ over the block, where the drive is on the base
+            t_lo = t_lo + np.where(can_base[:, None, :], np.minimum(belt[0], 0), 0) + np.where(
+                only_base[:, None, :], np.maximum(belt[0], 0), 0)
+            t_hi = t_hi + np.where(can_base[:, None, :], np.maximum(belt[1], 0), 0) + np.where(
+                only_base[:, None, :], np.minimum(belt[1], 0), 0)
             intervals.append((t_lo, t_hi))
-            d_low, d_high = _interval(Y.inertia_kgm2, theta_lo, theta_hi)
+            d_low, d_high = _interval(blocks.inertia, theta_lo, theta_hi)
             D_range.append((d_low + (only_base * belt_J)[:, None, :], d_high + (can_base * belt_J)[:, None, :]))
-            power = np.minimum(t_lo * cycle.qd, t_hi * cycle.qd)
+            power = np.min([t * q for t in (t_lo, t_hi) for q in blocks.qd], axis=0)
             eta = np.where(only_base, belt_eta, 1.0)[:, None, :]
-            energy += np.einsum("rnj,n->r", np.maximum(power, 0.0) / eta, time_weights(cycle.t_s))
+            energy += np.einsum("rbj,b->r", np.maximum(power, 0.0) / eta, blocks.w)
         new, cap = np.full((R, n), np.inf), np.full((R, n), np.inf)
         for j in range(n):
             for pattern in ((True, False), (False, True), (True, True)):
@@ -225,28 +227,28 @@ def _lumped_tips(structure, tips, fixed):
     return out
 
 
-def _transmitted(T, qd, eta):
-    """The torque before a transmission of efficiency ``eta`` (increasing in T at every sample)."""
-    return np.where(T * qd >= 0, T / eta, T * eta)
+def _scaled(x, below, above):
+    """``x below`` where x < 0, ``x above`` where x >= 0: the least (or greatest) of two gains on x."""
+    return np.where(x < 0, x * below, x * above)
 
 
 def _lightest(problem, geometry, j, pattern, rows, intervals, D_range, belt_eta):
     """For joint j and the boxes ``rows``: the lightest pair mass that may drive it (kg; inf: none), the
     heaviest it may have (the lightest pair sure to pass for every design of the box: the selection
-    never takes a heavier one; inf: none sure), and which pairs may (R', P)."""
+    never takes a heavier one; inf: none sure), and which pairs may (R', P).
+
+    The gear torque of a joint torque T is ``T / η`` driving, ``T η`` driven back, whatever q̇'s sign
+    within a block: it lies between the least and the greatest of those at the interval's ends.
+    """
     rules = problem.rules
     joint, base = pattern
     pairs = problem.pairs[j][list(problem.space.placements[j]).index("base" if not joint else "joint")]
-    etas = [1.0] * joint + [belt_eta] * base
-    gear = []  # per cycle the gear torque's interval (R', N): over the torques and the placements
-    for (t_lo, t_hi), cycle in zip(intervals, geometry.trajectories, strict=True):
-        qd = cycle.qd[:, j]
-        gear.append((np.min([_transmitted(t_lo[rows, :, j], qd, e) for e in etas], axis=0),
-                     np.max([_transmitted(t_hi[rows, :, j], qd, e) for e in etas], axis=0)))
-    unit = np.eye(problem.n)[j]
-    loads = [joint_load(j, geometry.trajectories, [f(lo, hi)[..., None] * unit for lo, hi in gear],
-                     [D[side][rows] for D in D_range], 1.0)
-             for side, f in ((0, _least), (1, lambda lo, hi: np.maximum(np.abs(lo), np.abs(hi))))]
+    etas = np.array([1.0] * joint + [belt_eta] * base)
+    gear = [(_scaled(lo[rows, :, j], 1 / etas.min(), etas.min()), _scaled(hi[rows, :, j], etas.min(), 1 / etas.min()))
+            for lo, hi in intervals]  # per cycle the gear torque's interval (R', nb)
+    loads = [_load(geometry.blocks, j, [f(lo, hi) for lo, hi in gear], [D[side][rows, :, j] for D in D_range])
+             for side, f in ((0, lambda lo, hi: np.abs(_least(lo, hi))),
+                             (1, lambda lo, hi: np.maximum(np.abs(lo), np.abs(hi))))]
     order = np.argsort(pairs.mass_kg, kind="stable")
     mass = pairs.mass_kg[order]
     ok, sure = (_cheap_feasible(load, pairs, rules)[:, order] for load in loads)  # (R', P), by mass
@@ -256,7 +258,7 @@ def _lightest(problem, geometry, j, pattern, rows, intervals, D_range, belt_eta)
         ranked = np.argsort(~mask, axis=1, kind="stable")[:, :MOTOR_CANDIDATES + 1]
         valid = np.arange(ranked.shape[1])[None, :] < mask.sum(axis=1)[:, None]
         c = min(MOTOR_CANDIDATES, ranked.shape[1])
-        passes = valid[:, :c] & _motor_passes(loads[0], gear, pairs, order[ranked[:, :c]], rules, side)
+        passes = valid[:, :c] & _motor_passes(geometry.blocks, j, gear, pairs, order[ranked[:, :c]], rules, side)
         np.put_along_axis(mask, ranked[:, :c], passes, axis=1)
         first = np.where(passes, mass[ranked[:, :c]], np.inf).min(axis=1)
         beyond = np.where(valid[:, c], mass[ranked[:, c]], np.inf) if ranked.shape[1] > c else np.inf
@@ -267,25 +269,43 @@ def _lightest(problem, geometry, j, pattern, rows, intervals, D_range, belt_eta)
     return found[0], found[1], unsorted
 
 
-def _motor_passes(load, gear, pairs, index, rules, greatest=False):
+def _load(blocks, j, size, inertia):
+    """A :class:`~ledlib.sizing.selection.JointLoad` of joint j from per-cycle bounds of |T_g| and D_jj (R', nb):
+    least (or greatest) bounds give figures at most (at least) every design's."""
+    peaks, averages = [], []
+    for b, T in zip(blocks, size, strict=True):
+        peaks.append(T.max(axis=1))
+        total = b.total_wqd[j]
+        averages.append(np.cbrt(T**3 @ b.wqd[:, j] / total) if total > 0 else np.zeros(len(T)))
+    R = len(peaks[0])
+    return JointLoad(np.max(peaks, axis=0), np.max(averages, axis=0),
+                     np.full(R, max(b.max_speed_rpm[j] for b in blocks)),
+                     np.full(R, max(b.average_speed_rpm[j] for b in blocks)), np.max([D.max(axis=1) for D in inertia],
+                                                                                    axis=0),
+                     tuple(a[:, None] for a in averages), tuple(b.average_speed_rpm[j] for b in blocks), ())
+
+
+def _motor_passes(blocks, j, gear, pairs, index, rules, greatest=False):
     """Whether pairs ``index`` (R, c) pass the motor's peak, RMS and current-limit checks at every design's
     least motor torque — or, ``greatest``, at its greatest (then every design of the box passes them).
 
     The motor torque ``T_m = T_g / (N η) (or T_g η / N driven back) + (J_m + J_in) N q̈ + T_f sign q̇``
-    grows with the gear torque at every sample, so over the gear torque's interval it lies in
-    ``[T_m(T_g,lo), T_m(T_g,hi)]``: the distance of that interval from 0 bounds |T_m| from below, its
-    farther end from above, and so their peaks and RMS.
+    grows with the gear torque, so over a block it lies between its values at the ends of the gear
+    torque's interval and of q̈'s (either gain): the distance of that interval from 0 bounds |T_m|
+    from below (0 where a brake holds), its farther end from above, and so the peaks and the RMS.
     """
     N, eta, J = (x[..., None] for x in (pairs.ratio[index], pairs.efficiency[index], pairs.inertia_kgm2[index]))
     rms, top = np.zeros(index.shape), np.zeros(index.shape)
-    for (g_lo, g_hi), (_, qd, qdd, w, hold, _) in zip(gear, load.cycles, strict=True):
-        extra = J * N * qdd + rules.motor_friction_Nm * np.sign(qd)
-        low, high = ((np.where(g[:, None, :] * qd >= 0, 1 / (N * eta), eta / N) * g[:, None, :] + extra)
-                     for g in (g_lo, g_hi))
-        size = np.maximum(np.abs(low), np.abs(high)) if greatest else np.maximum(0.0, np.maximum(low, -high))
-        Tm = np.where(hold, 0.0, size)
+    F = rules.motor_friction_Nm
+    for (g_lo, g_hi), b in zip(gear, blocks, strict=True):
+        low = _scaled(g_lo[:, None, :], 1 / (N * eta), eta / N) + J * N * b.qdd[0][:, j] + F * b.sign[0][:, j]
+        high = _scaled(g_hi[:, None, :], eta / N, 1 / (N * eta)) + J * N * b.qdd[1][:, j] + F * b.sign[1][:, j]
+        if greatest:
+            Tm = np.maximum(np.abs(low), np.abs(high))
+        else:
+            Tm = np.where(b.hold[:, j], 0.0, np.maximum(0.0, np.maximum(low, -high)))
         top = np.maximum(top, Tm.max(axis=-1))
-        rms = np.maximum(rms, np.sqrt((Tm**2) @ w / w.sum()))
+        rms = np.maximum(rms, np.sqrt((Tm**2) @ b.w / b.total_w))
     ts, ok = rules.torque_safety, np.ones(index.shape, bool)
     for key, need in (("motor_rms_torque", rms), ("motor_peak_torque", top), ("drive_current_limit", top)):
         margin = _margin(pairs.limits[key][index], ts * need)
@@ -297,8 +317,8 @@ def _structure_fails(problem, geometry, ol, oh, theta_lo, theta_hi, tubes_lo, ti
     """Boxes (R,) whose most favourable corner fails a structural check (see the module text)."""
     n = problem.n
     least = np.zeros((len(ol), n, 3))
-    for M in geometry.moments:  # (N, n, 3, K)
-        low, high = _interval(M.moment_Nm, theta_lo, theta_hi)
+    for blocks in geometry.blocks:  # (nb, n, 3, K)
+        low, high = _interval(blocks.moment, theta_lo, theta_hi)
         least = np.maximum(least, np.abs(_least(low, high)).max(axis=1))
     fails = np.zeros(len(ol), bool)
     for i, t in enumerate(problem.tables):

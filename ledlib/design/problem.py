@@ -28,6 +28,7 @@ from ..sizing.model import load_columns
 from ..sizing.seats import series_pairs
 from ..sizing.trajectory import trajectory_from_case
 from ..workcell import load_workcell
+from .blocks import cycle_blocks
 from .loads import moment_columns
 from .structural import reach_margin_m, tube_properties, wall_margin
 from .tables import load_strengths
@@ -50,6 +51,7 @@ class Geometry:
     moments: tuple
     reach_m: float
     why: str = ""
+    blocks: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -180,8 +182,8 @@ def _geometry(structure, lengths, workcell, move_time_s):
         cycles = tuple(trajectory_from_case(build_case(c, s.robot, workcell, move_time_s)) for c in ("1", "2"))
     except LedlibError as err:
         return Geometry(s, (), (), (), min(reach, -1e-9), f"the cases cannot be built: {err}")
-    return Geometry(s, cycles, tuple(load_columns(s, c) for c in cycles), tuple(moment_columns(s, c) for c in cycles),
-                    reach)
+    columns, moments = tuple(load_columns(s, c) for c in cycles), tuple(moment_columns(s, c) for c in cycles)
+    return Geometry(s, cycles, columns, moments, reach, "", tuple(map(cycle_blocks, cycles, columns, moments)))
 
 
 def design_problem(structure, space, pairs=None, rules=None, workcell=None, move_time_s=None, objective="mass",

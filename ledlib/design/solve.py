@@ -36,7 +36,12 @@ class Optimum:
     seconds: float
 
 
-def solve(problem, executor=None, max_boxes=10_000_000):
+#: Boxes split per round: a small batch dives to single designs soon (the first incumbent prunes), a large one
+#: gives an executor more to share out. The paper's space: 32 proves it in about 2,000 boxes.
+BATCH = 32
+
+
+def solve(problem, executor=None, max_boxes=10_000_000, batch=BATCH):
     """The proven optimum of ``problem`` (an :class:`Optimum`); ``executor`` runs batches of boxes.
 
     >>> from ledlib.sizing import load_structure
@@ -48,7 +53,8 @@ def solve(problem, executor=None, max_boxes=10_000_000):
     ((0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0), 12.431, True, 1)
     """
     start = time.perf_counter()
-    r = branch_and_bound(problem.sizes, functools.partial(box_bound, problem), executor=executor, max_boxes=max_boxes)
+    r = branch_and_bound(problem.sizes, functools.partial(box_bound, problem), executor=executor, batch=batch,
+                         max_boxes=max_boxes)
     return Optimum(r.design, r.objective, r.total, r.evaluated, r.pruned, r.boxes, r.gap, r.proven,
                    time.perf_counter() - start)
 
@@ -117,6 +123,7 @@ def binding(evaluation, sized):
     'joint 2 gear_life +0.05; deflection +0.1'
     """
     drives = [f"joint {s.joint} {s.tightest_check} {s.tightest_margin:+.3g}" for s in sized.selections]
-    structural = {k: float(np.nanmin(v[0])) for k, v in evaluation.margins.items()}
+    structural = {k: float(np.min(v[0][~np.isnan(v[0])])) for k, v in evaluation.margins.items()
+                  if not np.isnan(v[0]).all()}  # NaN: unknown (no local-buckling limit for a material)
     key = min(structural, key=structural.get)
     return "; ".join([*drives, f"{key} {structural[key]:+.3g}"])
