@@ -2,6 +2,8 @@
 
 import functools
 import itertools
+import pickle
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pytest
@@ -73,8 +75,18 @@ def test_branch_and_bound_finds_the_brute_force_optimum(small):
     result = branch_and_bound(small.sizes, functools.partial(box_bound, small))
     assert result.proven and result.gap == 0
     assert result.objective == exact.objective[best]
-    assert result.design == tuple(int(i) for i in designs[best])
+    ties = designs[exact.objective == exact.objective[best]]  # energy: link 1 spins on its own axis, no work
+    assert list(result.design) in ties.tolist()
     assert result.evaluated + result.pruned == result.total == len(designs)
+    with ThreadPoolExecutor(2) as pool:  # batches shared out give the same optimum
+        again = branch_and_bound(small.sizes, functools.partial(box_bound, small), executor=pool, batch=8, chunk=3)
+    assert (again.objective, again.proven) == (result.objective, True) and list(again.design) in ties.tolist()
+
+
+def test_the_bound_pickles_for_a_worker(small):
+    bound = pickle.loads(pickle.dumps(functools.partial(box_bound, small)))
+    lo, hi = np.zeros((1, 12), int), np.array([small.sizes]) - 1
+    np.testing.assert_array_equal(bound(lo, hi)[0], box_bound(small, lo, hi)[0])
 
 
 def test_the_paper_space_counts_its_designs():

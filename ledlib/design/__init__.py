@@ -1,5 +1,5 @@
-"""The lightest arm for a task (issue 23): the design space, the structural checks, and the
-bounded search (wired to the sizing's drive checks and these structural ones in a later step).
+"""The lightest arm for a task (issue 23): the design space, the structural checks, the exact
+evaluation of a design through the sizing's own drive selection, a rigorous bound, the proven optimum.
 
 The layer sits above :mod:`ledlib.sizing` (it evaluates designs through the sizing's own model
 and checks, never a copy of them) and below the figures and panels. Cut by job:
@@ -18,5 +18,13 @@ and checks, never a copy of them) and below the figures and panels. Cut by job:
                            vectorised over candidates
 :mod:`.search`             branch and bound over boxes of a discrete space, given a bound that is
                            exact on single designs; an executor passed in; the gap and the counts
+:mod:`.problem`            the arm's problem as arrays: options sorted by mass per metre, the duty
+                           cycles and their load and moment columns once per length combination
+:mod:`.blocks`             a duty cycle in blocks of samples: each column's range per block, for bounds
+:mod:`.evaluate`           the exact evaluation of designs: the sizing's selection and mass loop,
+                           belts, the structural checks; the objective (moving mass or energy)
+:mod:`.bound`              a box's rigorous lower bound and infeasible-for-sure, exact on one design
+:mod:`.result`, `.solve`   the optimum as a Structure, robot TOML and CSV rows; the search run
+:mod:`.command`            ``python -m ledlib design``
 =========================  =========================================================================
 """
