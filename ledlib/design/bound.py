@@ -242,7 +242,9 @@ def _lightest(problem, geometry, j, pattern, rows, intervals, D_range, belt_eta)
     """
     rules = problem.rules
     joint, base = pattern
-    pairs = problem.pairs[j][list(problem.space.placements[j]).index("base" if not joint else "joint")]
+    names = list(problem.space.placements[j])
+    pairs = problem.pairs[j][names.index("joint" if joint else "base")]  # gear alone: the most favourable, to rule out
+    sure_pairs = problem.pairs[j][names.index("base" if base else "joint")]  # belt in series: the least, to be sure
     etas = np.array([1.0] * joint + [belt_eta] * base)
     gear = [(_scaled(lo[rows, :, j], 1 / etas.min(), etas.min()), _scaled(hi[rows, :, j], etas.min(), 1 / etas.min()))
             for lo, hi in intervals]  # per cycle the gear torque's interval (R', nb)
@@ -251,7 +253,7 @@ def _lightest(problem, geometry, j, pattern, rows, intervals, D_range, belt_eta)
                              (1, lambda lo, hi: np.maximum(np.abs(lo), np.abs(hi))))]
     order = np.argsort(pairs.mass_kg, kind="stable")
     mass = pairs.mass_kg[order]
-    ok, sure = (_cheap_feasible(load, pairs, rules)[:, order] for load in loads)  # (R', P), by mass
+    ok, sure = (_cheap_feasible(load, p, rules)[:, order] for load, p in zip(loads, (pairs, sure_pairs), strict=True))
     sure &= ~(pairs.drive["electrical_model"] | pairs.drive["derates"])[order][None, :]  # monotone checks only
     found = []
     for side, mask in enumerate((ok, sure)):
