@@ -117,7 +117,7 @@ def run(args):
     problem = design_problem(structure, space, pair_table(catalog, rules), rules, load_workcell(args.workcell),
                              objective=args.objective,
                              max_deflection_m=MAX_DEFLECTION_M if deflection is None else deflection / 1000)
-    notes = sys.stderr if args.csv == "-" else sys.stdout
+    notes = sys.stderr if "-" in (args.csv, args.toml) else sys.stdout  # stdout: the output alone
     found = solve(problem)
     if found.design is None:
         print(f"no feasible design in {space.source}: every one of its {space.count():,} designs fails a check "
