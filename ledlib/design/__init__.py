@@ -26,5 +26,10 @@ and checks, never a copy of them) and below the figures and panels. Cut by job:
 :mod:`.bound`              a box's rigorous lower bound and infeasible-for-sure, exact on one design
 :mod:`.result`, `.solve`   the optimum as a Structure, robot TOML and CSV rows; the search run
 :mod:`.command`            ``python -m ledlib design``
+:mod:`.cluster`            where a search's batches are bounded: this process, a Dask
+                           ``LocalCluster``, a running cluster; its tqdm bar
+:mod:`.front`              the exact Pareto front of two objectives by one branch and bound that
+                           keeps the non-dominated designs met
+:mod:`.nsga`               the comparison: pymoo's NSGA-II on the same integer problem
 =========================  =========================================================================
 """

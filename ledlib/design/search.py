@@ -16,8 +16,9 @@ sections bear those least loads best — and it is the caller's (:mod:`ledlib.si
 Best-first: the boxes of lowest bound are split (the widest variable in halves) and their
 children bounded in one batch; a child is pruned when it is infeasible or cannot beat the best
 design found. When no box left can beat it, that design is the proven optimum (gap 0). Batches
-go through an ``executor`` passed in (``concurrent.futures``, or a Dask client's
-``get_executor()``): its ``map`` runs ``bound`` on chunks; the result does not depend on it.
+go through an ``executor`` passed in (``concurrent.futures``, or a Dask cluster's from
+:func:`ledlib.design.cluster.design_executor`): its ``map`` runs ``bound`` on chunks; the result
+does not depend on it.
 """
 
 import heapq
@@ -52,17 +53,54 @@ def _size(lo, hi):
     return math.prod(int(h - l + 1) for l, h in zip(lo, hi, strict=True))
 
 
-def _bound_all(bound, lo, hi, executor, chunk):
+def checked_sizes(sizes):
+    """The choices per variable as ints, each at least 1, or a :class:`LedlibError`.
+
+    >>> checked_sizes([3, 0])
+    Traceback (most recent call last):
+    ...
+    ledlib.errors.LedlibError: design search: every variable needs at least one choice, got sizes [3, 0]
+    """
+    sizes = [int(s) for s in sizes]
+    if not sizes or min(sizes) < 1:
+        raise LedlibError(f"design search: every variable needs at least one choice, got sizes {sizes}")
+    return sizes
+
+
+def split_box(lo, hi):
+    """The two halves of a box (its widest variable cut in two), as ((lo, hi), (lo, hi)).
+
+    >>> split_box(np.array([0, 0]), np.array([1, 4]))
+    ((array([0, 0]), array([1, 2])), (array([0, 3]), array([1, 4])))
+    """
+    v = int(np.argmax(hi - lo))
+    middle = (lo[v] + hi[v]) // 2
+    halves = []
+    for a, b in ((lo[v], middle), (middle + 1, hi[v])):
+        clo, chi = lo.copy(), hi.copy()
+        clo[v], chi[v] = a, b
+        halves.append((clo, chi))
+    return tuple(halves)
+
+
+def bound_boxes(bound, lo, hi, executor=None, chunk=64):
+    """``bound(lo, hi)`` on a batch of boxes, in chunks of ``chunk`` through ``executor.map`` (when
+    given and the batch is larger): its lower bounds as floats, its last output (infeasible) as bools.
+
+    >>> lo = np.array([[0, 1], [2, 2]])
+    >>> bound_boxes(lambda lo, hi: (lo.sum(axis=1), hi[:, 0] > 1), lo, lo)
+    (array([1., 4.]), array([False,  True]))
+    """
     if executor is None or len(lo) <= chunk:
-        low, infeasible = bound(lo, hi)
+        parts = [bound(lo, hi)]
     else:
         starts = range(0, len(lo), chunk)
         parts = list(executor.map(bound, [lo[s:s + chunk] for s in starts], [hi[s:s + chunk] for s in starts]))
-        low, infeasible = (np.concatenate([p[k] for p in parts]) for k in (0, 1))
-    return np.asarray(low, dtype=float), np.asarray(infeasible, dtype=bool)
+    *lows, infeasible = (np.concatenate([np.asarray(p[k]) for p in parts]) for k in range(len(parts[0])))
+    return (*(low.astype(float) for low in lows), infeasible.astype(bool))
 
 
-def branch_and_bound(sizes, bound, executor=None, batch=256, chunk=64, max_boxes=10_000_000):
+def branch_and_bound(sizes, bound, executor=None, batch=256, chunk=64, max_boxes=10_000_000, progress=None):
     """The design of lowest objective among the feasible ones, proven by bounding.
 
     Parameters
@@ -79,6 +117,10 @@ def branch_and_bound(sizes, bound, executor=None, batch=256, chunk=64, max_boxes
         Boxes per ``bound`` call.
     max_boxes : int
         Stop after bounding this many boxes; the result then reports its gap.
+    progress : callable, optional
+        ``progress(settled, boxes)`` after every round: the designs settled so far (evaluated or
+        pruned; ``total`` when the search ends proven) and the boxes bounded (a tqdm bar's
+        update: :func:`ledlib.design.cluster.search_progress`).
 
     Returns
     -------
@@ -94,14 +136,12 @@ def branch_and_bound(sizes, bound, executor=None, batch=256, chunk=64, max_boxes
     >>> r.design, r.objective, r.proven, r.gap, r.evaluated + r.pruned == r.total
     ((3, 0), 3.0, True, 0.0, True)
     """
-    sizes = [int(s) for s in sizes]
-    if not sizes or min(sizes) < 1:
-        raise LedlibError(f"branch_and_bound: every variable needs at least one choice, got sizes {sizes}")
+    sizes = checked_sizes(sizes)
     total = math.prod(sizes)
     best, best_value = None, math.inf
     evaluated = boxes = pruned = 0
     lo0, hi0 = np.zeros((1, len(sizes)), dtype=int), np.array([sizes], dtype=int) - 1
-    low, infeasible = _bound_all(bound, lo0, hi0, executor, chunk)
+    low, infeasible = bound_boxes(bound, lo0, hi0, executor, chunk)
     boxes += 1
     queue, counter = [], 0
     if infeasible[0]:
@@ -114,19 +154,11 @@ def branch_and_bound(sizes, bound, executor=None, batch=256, chunk=64, max_boxes
         popped = [heapq.heappop(queue) for _ in range(min(batch, len(queue)))]
         keep = [p for p in popped if p[0] < best_value]
         pruned += sum(_size(p[2], p[3]) for p in popped if p[0] >= best_value)
-        children_lo, children_hi = [], []
-        for _, _, lo, hi in keep:
-            v = int(np.argmax(hi - lo))
-            middle = (lo[v] + hi[v]) // 2
-            for a, b in ((lo[v], middle), (middle + 1, hi[v])):
-                clo, chi = lo.copy(), hi.copy()
-                clo[v], chi[v] = a, b
-                children_lo.append(clo)
-                children_hi.append(chi)
-        if not children_lo:
+        children = [half for _, _, lo, hi in keep for half in split_box(lo, hi)]
+        if not children:
             break
-        clo, chi = np.array(children_lo), np.array(children_hi)
-        low, infeasible = _bound_all(bound, clo, chi, executor, chunk)
+        clo, chi = np.array([c[0] for c in children]), np.array([c[1] for c in children])
+        low, infeasible = bound_boxes(bound, clo, chi, executor, chunk)
         boxes += len(clo)
         single = np.all(clo == chi, axis=1)
         evaluated += int(single.sum())
@@ -139,8 +171,12 @@ def branch_and_bound(sizes, bound, executor=None, batch=256, chunk=64, max_boxes
             else:
                 counter += 1
                 heapq.heappush(queue, (float(low[k]), counter, clo[k], chi[k]))
+        if progress is not None:
+            progress(evaluated + pruned, boxes)
     open_bound = min((q[0] for q in queue if q[0] < best_value), default=math.inf)
     proven = open_bound == math.inf
     pruned += sum(_size(q[2], q[3]) for q in queue if q[0] >= best_value)  # left: they cannot beat it
+    if progress is not None:
+        progress(evaluated + pruned, boxes)
     gap = 0.0 if proven and best is not None else (best_value - open_bound if best is not None else math.inf)
     return SearchResult(best, best_value, gap, evaluated, boxes, pruned, total, proven)

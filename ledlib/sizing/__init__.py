@@ -19,11 +19,15 @@ The layer is cut by job:
 :mod:`.structure`          structure apart from drives: sections × material, drives as bodies where
                            they sit; :mod:`.structure_file` reads it from a robot file's ``[sizing]``
 :mod:`.trajectory`         duty cycles: the paper's cases or a CSV ``t_s, q1..qn``
+:mod:`.task_sizing`        any arm (a URDF) against a task file: its duty cycle, the payload at the tool
+                           point, the model's own effort and velocity limits checked against it
 :mod:`.model`              joint loads of many variants at once (linear in the body masses)
 :mod:`.duty`               joint requirements: peak, RMS, cube-mean torque, speeds, power, energy
 :mod:`.checks`             the checks of a pair (gear torques, speeds, life; motor RMS, peak, speed;
                            inertia ratio), vectorised over catalog pairs
 :mod:`.selection`          the lightest feasible pair per joint
+:mod:`.infeasible`         where none is: the binding check, the best candidate of a class that could
+                           do the job, what it lacks and what would fix it
 :mod:`.arm`                the loop that feeds the selected drives' masses back until stable
 :mod:`.studies`            design studies: material, length, payload, drives relocated to the base
 :mod:`.report`             tables, the CSV and the self-contained HTML report
@@ -44,6 +48,7 @@ import importlib
 #: ``python -m ledlib`` can build its parser from :mod:`.command` without loading pandas.
 _EXPORTS = {
     "SizingResult": "arm", "case_trajectories": "arm", "size_arm": "arm", "size_variants": "arm",
+    "selectable_pairs": "arm",
     "Catalog": "catalog", "Material": "catalog", "load_catalog": "catalog", "load_materials": "catalog",
     "material": "catalog", "CHECKS": "checks", "Rules": "checks", "pair_table": "checks",
     "JointRequirements": "duty", "cube_mean_torque": "duty", "joint_requirements": "duty",
