@@ -173,21 +173,22 @@ def _option_table(options, materials, strengths, safety):
                        Y[order], S[order], ranges)
 
 
-def _geometry(structure, lengths, workcell, move_time_s):
+def _geometry(structure, lengths, workcell, move_time_s, duty_cycles):
     s = structure.with_lengths(lengths)
     d1, *pitch = lengths
     reach = float(reach_margin_m([[d1, *pitch]], np.array([p for p in workcell.points.values()]),
-                                 workcell.tool_pitch_rad)[0]) if structure.n == 4 else math.inf
+                                 workcell.tool_pitch_rad)[0]) if structure.n == 4 and duty_cycles is None else math.inf
     try:
-        cycles = tuple(trajectory_from_case(build_case(c, s.robot, workcell, move_time_s)) for c in ("1", "2"))
+        cycles = tuple(trajectory_from_case(build_case(c, s.robot, workcell, move_time_s)) for c in ("1", "2")) if (
+            duty_cycles is None) else tuple(duty_cycles(s.robot))
     except LedlibError as err:
-        return Geometry(s, (), (), (), min(reach, -1e-9), f"the cases cannot be built: {err}")
+        return Geometry(s, (), (), (), min(reach, -1e-9), f"the duty cycles cannot be built: {err}")
     columns, moments = tuple(load_columns(s, c) for c in cycles), tuple(moment_columns(s, c) for c in cycles)
     return Geometry(s, cycles, columns, moments, reach, "", tuple(map(cycle_blocks, cycles, columns, moments)))
 
 
 def design_problem(structure, space, pairs=None, rules=None, workcell=None, move_time_s=None, objective="mass",
-                   max_deflection_m=MAX_DEFLECTION_M, materials="data/materials.csv"):
+                   max_deflection_m=MAX_DEFLECTION_M, materials="data/materials.csv", duty_cycles=None):
     """The :class:`DesignProblem` of a sizing ``structure`` and its design ``space``.
 
     Parameters
@@ -205,6 +206,11 @@ def design_problem(structure, space, pairs=None, rules=None, workcell=None, move
     move_time_s : float, optional
     objective : {"mass", "energy"}
     max_deflection_m : float
+    duty_cycles : callable, optional
+        ``duty_cycles(robot) -> sequence of Trajectory``: the cycles on each length combination's arm
+        (a task's IK per geometry; joint-space cycles the same for all); one that raises a
+        :class:`LedlibError` makes the geometry infeasible. Default: the paper's cases 1 and 2 in
+        ``workcell``, with the reach of its points checked (other cycles reach where they go).
 
     Examples
     --------
@@ -231,7 +237,7 @@ def design_problem(structure, space, pairs=None, rules=None, workcell=None, move
     tables = tuple(_option_table(list(o), known, strengths, rules.torque_safety) for o in space.options)
     workcell = workcell or load_workcell()
     geometry = {index: _geometry(structure, [space.lengths_m[i][k] for i, k in enumerate(index)], workcell,
-                                 move_time_s)
+                                 move_time_s, duty_cycles)
                 for index in itertools.product(*(range(len(v)) for v in space.lengths_m))}
     joint_pairs = tuple(tuple(series_pairs(pairs, belt.stiffness_Nm_per_rad if p == "base" else math.inf)
                               for p in placements)

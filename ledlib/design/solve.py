@@ -41,8 +41,9 @@ class Optimum:
 BATCH = 32
 
 
-def solve(problem, executor=None, max_boxes=10_000_000, batch=BATCH):
-    """The proven optimum of ``problem`` (an :class:`Optimum`); ``executor`` runs batches of boxes.
+def solve(problem, executor=None, max_boxes=10_000_000, batch=BATCH, progress=None):
+    """The proven optimum of ``problem`` (an :class:`Optimum`); ``executor`` runs batches of boxes,
+    ``progress(settled, boxes)`` is called after each (:func:`ledlib.design.cluster.search_progress`).
 
     >>> from ledlib.sizing import load_structure
     >>> from ledlib.design.problem import design_problem
@@ -54,20 +55,16 @@ def solve(problem, executor=None, max_boxes=10_000_000, batch=BATCH):
     """
     start = time.perf_counter()
     r = branch_and_bound(problem.sizes, functools.partial(box_bound, problem), executor=executor, batch=batch,
-                         max_boxes=max_boxes)
+                         max_boxes=max_boxes, progress=progress)
     return Optimum(r.design, r.objective, r.total, r.evaluated, r.pruned, r.boxes, r.gap, r.proven,
                    time.perf_counter() - start)
 
 
-def describe(problem, found, catalog, robot_path):
-    """``(text, toml, csv)`` of the optimum: the printed summary, the robot file, the rows.
-
-    The drives are re-sized by :func:`ledlib.sizing.arm.size_arm` on the design's Structure (the
-    sizing's every check and margin); it must choose what the evaluation chose.
-    """
-    from ..sizing import report
+def resize(problem, found, catalog):
+    """``(evaluation, structure, sized)`` of the optimum: its exact evaluation, its Structure, and its
+    drives re-sized by :func:`ledlib.sizing.arm.size_arm` (the sizing's every check and margin),
+    which must choose what the evaluation chose."""
     from ..sizing.arm import size_arm
-    from .command import csv_text
 
     design = np.array([found.design])
     e = evaluate_designs(problem, design)
@@ -76,7 +73,19 @@ def describe(problem, found, catalog, robot_path):
     sized = size_arm(structure, list(geometry.trajectories), catalog, problem.rules)
     if [s.gear for s in sized.selections] != [str(problem.pairs[j][0].gear[c]) for j, c in enumerate(e.choice[0])]:
         raise LedlibError("design: the sizing re-sized the optimum to other drives than its evaluation chose")
-    options, _, placements = problem.split(design)
+    return e, structure, sized
+
+
+def describe(problem, found, catalog, robot_path, resized=None):
+    """``(text, toml, csv)`` of the optimum: the printed summary, the robot file, the rows.
+
+    ``resized``: :func:`resize`'s output, when already computed.
+    """
+    from ..sizing import report
+    from .command import csv_text
+
+    e, structure, sized = resized or resize(problem, found, catalog)
+    options, _, placements = problem.split(np.array([found.design]))
     lines = [f"the {'lightest' if problem.objective == 'mass' else 'least-energy'} design of {problem.space.source}: "
              f"{'proven (gap 0)' if found.proven else f'not proven: gap {found.gap:.4g}'}; {found.total:,} designs, "
              f"{found.evaluated:,} evaluated, {found.pruned:,} pruned, {found.boxes:,} boxes in {found.seconds:.1f} s",
