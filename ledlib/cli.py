@@ -21,6 +21,7 @@ from .errors import LedlibError
 from .model.command import HELP as ROBOT_HELP
 from .sizing.command import HELP as SIZE_HELP
 from .streams import is_standard_output
+from .ui.design_figures import run_command as run_design
 
 #: The exit statuses, as every ``--help`` lists them.
 EXIT_HELP = """\
@@ -248,7 +249,6 @@ def run_size(args):
 
     def figures(result):  # only drawn for --report
         from .ui.sizing_figures import report_figures
-
         return report_figures(result)
 
     return run(args, figures=figures)
@@ -276,7 +276,7 @@ COMMANDS = {
     "course": ("exercises: student copies of the notebooks, and grading them", COURSE_HELP, add_course_arguments,
                run_course),
     "design": ("the proven lightest arm of a design space, its drives sized", design_command.HELP,
-               design_command.add_arguments, design_command.run),
+               design_command.add_arguments, run_design),
     "robot": ("a robot TOML or URDF: its chain, DH table and link bodies; --toml writes it", ROBOT_HELP,
               add_robot_arguments, run_robot),
     "size": ("actuator sizing: requirements, motor + gear per joint, margins, report", SIZE_HELP,

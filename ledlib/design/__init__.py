@@ -25,7 +25,9 @@ and checks, never a copy of them) and below the figures and panels. Cut by job:
                            belts, the structural checks; the objective (moving mass or energy)
 :mod:`.bound`              a box's rigorous lower bound and infeasible-for-sure, exact on one design
 :mod:`.result`, `.solve`   the optimum as a Structure, robot TOML and CSV rows; the search run
-:mod:`.command`            ``python -m ledlib design``
+:mod:`.command`            ``python -m ledlib design``: --task / --trajectory cycles, --workers / --scheduler
+:mod:`.report`             its HTML report: every check and margin, the search's counts, the sizing's
+                           tables, the design drawn to scale (:mod:`ledlib.viz.design`), a front given
 :mod:`.cluster`            where a search's batches are bounded: this process, a Dask
                            ``LocalCluster``, a running cluster; its tqdm bar
 :mod:`.front`              the exact Pareto front of two objectives by one branch and bound that

@@ -6,6 +6,7 @@ both). Every argument and file is checked before the slow work; a bad one is a o
 in one line and exits with status 3, as ``size`` does for a joint without a pair.
 """
 
+import argparse
 import io
 import math
 import sys
@@ -29,7 +30,20 @@ The space is the robot file's [design] table, or --space FILE (default, when the
 has none: data/design/paper_arm_space.toml). --objective energy minimises the positive work
 the drives deliver per cycle instead of the moving mass (links, carried drives, belts, frozen
 bodies). --toml writes the design as a robot file that python -m ledlib size --robot reads back
-to the same drives and margins; --csv one row per link and joint with moving_mass_kg.
+to the same drives and margins; --csv one row per link and joint with moving_mass_kg; --report
+one self-contained HTML file: every check and margin of the optimum, the search's counts, the
+sizing's tables of the re-sized design and the design drawn to scale.
+
+--trajectory CSV (repeatable; columns as python -m ledlib size takes them) designs against
+your own joint-space cycles instead of the paper's cases: they hold for every length. --task
+FILE.toml does too: a joint-space task as it is, a Cartesian one solved by the IK on every
+length combination of the space (one the IK cannot reach is infeasible). With either, the
+reach check is the cycles' own (the workcell's points are the paper's cases').
+
+--workers N bounds the search's batches on a local Dask cluster of N worker processes,
+--scheduler ADDRESS (tcp://host:port) on a running one; the dashboard's link is printed.
+The design, its objective and the counts are those of the run in this process. A progress
+bar shows on a terminal.
 """
 
 
@@ -57,8 +71,17 @@ def add_arguments(parser):
                         help="the tool's static deflection allowed, mm (default 3)")
     parser.add_argument("--bandwidth-rad-s", type=float, default=None, metavar="W",
                         help="the control bandwidth, rad/s: joints and arm must ring above 3 W (default 20)")
+    parser.add_argument("--task", default=None, metavar="FILE.toml",
+                        help="a task file (data/tasks/*.toml) as the duty cycle, instead of the paper's cases")
+    parser.add_argument("--trajectory", action="append", default=None, metavar="CSV",
+                        help="a joint-space duty cycle t_s, q1..qn (repeat for several), instead of the paper's cases")
+    parser.add_argument("--workers", type=int, default=None, metavar="N",
+                        help="bound the search on a local Dask cluster of N worker processes")
+    parser.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                        help="bound the search on the running Dask cluster at ADDRESS (tcp://host:port)")
     parser.add_argument("--toml", default=None, metavar="PATH", help="write the design as a robot TOML file")
     parser.add_argument("--csv", default=None, metavar="PATH", help="write one row per link and joint ('-': stdout)")
+    parser.add_argument("--report", default=None, metavar="PATH.html", help="write a self-contained HTML report")
 
 
 def _number(option, value, low, high):
@@ -69,8 +92,28 @@ def _number(option, value, low, high):
     return float(value)
 
 
-def run(args):
+def _duty_cycles(args, n):
+    """``duty_cycles(robot)`` of ``--task`` / ``--trajectory`` for :func:`~ledlib.design.problem.design_problem`,
+    or None (the paper's cases); the files are read here, once."""
+    if args.task is not None:
+        from ..sizing.task_sizing import task_trajectory
+        from ..workcell.task import load_task, task_motion
+
+        task = load_task(args.task)
+        return lambda robot: [task_trajectory(task_motion(task, robot), task.name)]
+    if args.trajectory:
+        from ..sizing.trajectory import read_trajectory_csv
+
+        cycles = [read_trajectory_csv(path, n) for path in args.trajectory]
+        return lambda robot: cycles
+    return None
+
+
+def run(args, figures=None):
     """Search, print the optimum with every margin, write the outputs; returns the exit status (0, or 3).
+
+    ``figures(drawing, front) -> [(caption, Figure)]`` draws the report's figures
+    (:func:`ledlib.ui.design_figures.design_figures`; ``python -m ledlib design`` passes it).
 
     >>> import argparse
     >>> parser = argparse.ArgumentParser()
@@ -82,11 +125,17 @@ def run(args):
     from ..files import check_input_file, read_toml
     from ..outputs import check_output_targets, write_outputs
     from ..sizing.command import _check_folder, _subfolders
+    from ..sizing.task_sizing import check_task_options
 
     deflection = _number("--max-deflection-mm", args.max_deflection_mm, 0.0, 1000.0)
     bandwidth = _number("--bandwidth-rad-s", args.bandwidth_rad_s, 0.0, 1e5)
+    check_task_options(argparse.Namespace(**vars(args), move_time=None, material=None), False)
     check_input_file("--robot", args.robot, "TOML")
     check_input_file("--workcell", args.workcell, "TOML")
+    for path in args.trajectory or []:
+        check_input_file("--trajectory", path, "CSV")
+    if args.task is not None:
+        check_input_file("--task", args.task, "TOML")
     folders = catalog_folders(args)
     for folder in folders:
         _check_folder("--catalog", folder)
@@ -95,16 +144,18 @@ def run(args):
     if space_file is not None:
         check_input_file("--space", space_file, "TOML")
     read = [f for folder in folders for f in (folder, *_subfolders(folder))]
+    cycle_files = [("--trajectory", t) for t in args.trajectory or []] + [("--task", t) for t in [args.task] if t]
     inputs = [("--robot", args.robot), ("--workcell", args.workcell), ("--space", space_file or args.robot)] + [
-        ("--catalog", f, "*.csv") for f in read]
-    check_output_targets([("--toml", args.toml), ("--csv", args.csv)], inputs)
+        ("--catalog", f, "*.csv") for f in read] + cycle_files
+    check_output_targets([("--toml", args.toml), ("--csv", args.csv), ("--report", args.report)], inputs)
     from ..sizing.catalogs import load_catalogs
     from ..sizing.checks import Rules, pair_table
     from ..sizing.drive_limits import DriveRules
     from ..sizing.structure_file import structure_from_dict
     from ..workcell import load_workcell
+    from .cluster import design_executor, search_progress
     from .problem import MAX_DEFLECTION_M, design_problem
-    from .solve import describe, solve
+    from .solve import describe, resize, solve
     from .space import load_space, space_from_dict
 
     structure = structure_from_dict(doc, str(robot_path))
@@ -113,22 +164,47 @@ def run(args):
     space = load_space(space_file, structure) if space_file else space_from_dict(doc["design"], structure,
                                                                                  str(robot_path))
     rules = Rules(drive=DriveRules(**({} if bandwidth is None else {"bandwidth_rad_s": bandwidth})))
-    catalog = load_catalogs(folders)
-    problem = design_problem(structure, space, pair_table(catalog, rules), rules, load_workcell(args.workcell),
-                             objective=args.objective,
-                             max_deflection_m=MAX_DEFLECTION_M if deflection is None else deflection / 1000)
-    notes = sys.stderr if args.csv == "-" else sys.stdout
-    found = solve(problem)
+    notes = sys.stderr if "-" in (args.csv, args.report) else sys.stdout
+    duty_cycles = _duty_cycles(args, structure.n)   # the files read (and refused) before the cluster and catalog
+    with design_executor(args.workers, args.scheduler) as (executor, dashboard):  # bad values refused before the work
+        if dashboard:
+            print(f"Dask dashboard: {dashboard}", file=notes)
+        catalog = load_catalogs(folders)
+        problem = design_problem(structure, space, pair_table(catalog, rules), rules, load_workcell(args.workcell),
+                                 objective=args.objective, duty_cycles=duty_cycles,
+                                 max_deflection_m=MAX_DEFLECTION_M if deflection is None else deflection / 1000)
+        with search_progress(space.count()) as progress:
+            found = solve(problem, executor, progress=progress)
     if found.design is None:
         print(f"no feasible design in {space.source}: every one of its {space.count():,} designs fails a check "
               f"(searched {found.boxes:,} boxes)", file=notes)
         return EXIT_INFEASIBLE
-    text, toml, rows = describe(problem, found, catalog, robot_path)
+    resized = resize(problem, found, catalog)
+    text, toml, rows = describe(problem, found, catalog, robot_path, resized)
     print(text, file=notes)
     outputs = [(o, p, v) for o, p, v in (("--toml", args.toml, toml), ("--csv", args.csv, rows)) if p is not None]
+    if args.report is not None:
+        from .report import design_report
+
+        shown = _report_inputs(args, problem, robot_path, catalog, space_file)
+        outputs.append(("--report", args.report, design_report(problem, found, catalog, shown, figures,
+                                                                     resized=resized)))
+    done = {"--toml": "the design", "--csv": "its rows", "--report": "the report"}
     for (option, _, _), where in zip(outputs, write_outputs(outputs), strict=True):
-        print(f"wrote {'the design' if option == '--toml' else 'its rows'} to {where}", file=notes)
+        print(f"wrote {done[option]} to {where}", file=notes)
     return 0
+
+
+def _report_inputs(args, problem, robot_path, catalog, space_file):
+    """The report's "Inputs": the space, objective, and :func:`ledlib.sizing.command.report_inputs`' list."""
+    from ..sizing.command import report_inputs
+
+    names = dict.fromkeys(c.name for g in problem.geometry.values() for c in g.trajectories)
+    files = [*(args.trajectory or []), *([args.task] if args.task else [])]
+    return {"design space": str(problem.space.source), "objective": args.objective} | report_inputs(
+        robot_path, list(names), None if files else args.workcell, catalog_folders(args), catalog,
+        "per link (the design's)", problem.structure.payload_kg, problem.rules.torque_safety,
+        [*files, *([space_file] if space_file else [])])
 
 
 def csv_text(rows):

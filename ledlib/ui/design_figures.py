@@ -1,0 +1,35 @@
+"""The design command's report figures (:mod:`ledlib.viz.design` draws them), and the command run with them.
+
+:mod:`ledlib.cli` imports :func:`run_command` at start: matplotlib is imported only when a report is drawn.
+"""
+
+
+def design_figures(drawing, front=None):
+    """The report's figures: the design to scale, and the front when given (the design's
+    ``drawing["moving_mass_kg"]`` marked on it); list of (caption, Figure).
+
+    >>> drawing = {"lengths_m": [0.4, 0.4, 0.35, 0.15], "outer_m": [0.04] * 4, "labels": ["steel"] * 4,
+    ...            "placements": ["joint", "joint", "base", "base"], "moving_mass_kg": 7.1}
+    >>> [caption[:22] for caption, _ in design_figures(drawing, [{"moving_mass_kg": 7.1, "deflection_mm": 2.6}])]
+    ['The chosen design to s', 'The Pareto front']
+    """
+    from matplotlib.figure import Figure
+
+    from ..viz.design import plot_design, plot_front
+
+    fig = Figure(figsize=(9, 4.5), layout="constrained")
+    plot_design(fig.subplots(), drawing)
+    out = [("The chosen design to scale: tubes' outer size and length; drives at their joint or on the base", fig)]
+    if front:
+        figure = Figure(figsize=(6, 4), layout="constrained")
+        plot_front(figure.subplots(), front, drawing.get("moving_mass_kg"))
+        out.append(("The Pareto front", figure))
+    return out
+
+
+def run_command(args):
+    """``python -m ledlib design`` (:func:`ledlib.design.command.run`) with the report's figures drawn here
+    (drawing sits above the design layer; matplotlib is imported only when a report is drawn)."""
+    from ..design.command import run
+
+    return run(args, figures=design_figures)

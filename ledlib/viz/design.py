@@ -1,0 +1,81 @@
+"""A designed arm drawn to scale, and a Pareto front: the design command's report figures
+(:mod:`ledlib.ui.design_figures` makes the Figures).
+
+:func:`plot_design` draws the side view: link 1 the column on the base, the pitch chain (links
+2..n) stretched out level from its top, each tube a rectangle of its length and outer size to
+scale (equal axes); a drive at its joint is a filled square there, one moved to the base a square
+on the base with its belt drawn dashed to the joint. :func:`plot_front` draws a front's points.
+"""
+
+from matplotlib.patches import Rectangle
+
+from .text import plain_text
+
+DRIVE_M = 0.05   # the side of a drive's mark, m (a mark, not the drive's size)
+
+
+def plot_design(ax, drawing):
+    """Draw ``drawing`` (:func:`ledlib.design.report.design_drawing`'s dict) on ``ax``; returns the artists.
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> fig = Figure()
+    >>> drawing = {"lengths_m": [0.2, 0.4, 0.35, 0.1], "outer_m": [0.08, 0.06, 0.05, 0.04],
+    ...            "labels": ["steel, box 80 x 80 x 4 mm"] * 4, "placements": ["joint", "joint", "base", "base"]}
+    >>> artists = plot_design(fig.subplots(), drawing)
+    >>> len([a for a in artists if isinstance(a, Rectangle)])   # 4 tubes, 4 drives
+    8
+    """
+    lengths, outer = drawing["lengths_m"], drawing["outer_m"]
+    artists = [ax.add_patch(Rectangle((-outer[0] / 2, 0.0), outer[0], lengths[0], facecolor="#b8c8d8",
+                                      edgecolor="k", label="tube (outer size, length to scale)"))]
+    joints, x = [(0.0, 0.0), (0.0, lengths[0])], 0.0
+    for length, size in zip(lengths[1:], outer[1:], strict=True):
+        artists.append(ax.add_patch(Rectangle((x, lengths[0] - size / 2), length, size, facecolor="#b8c8d8",
+                                              edgecolor="k")))
+        x += length
+        joints.append((x, lengths[0]))
+    for k, (label, (jx, jy)) in enumerate(zip(drawing["labels"], joints, strict=False)):
+        middle = (0.0, lengths[0] / 2) if k == 0 else ((jx + joints[k + 1][0]) / 2, jy)
+        artists.append(ax.annotate(plain_text(f"link {k + 1}: {label}, {lengths[k]:g} m"), middle,
+                                   xytext=(0, -28 - 12 * (k % 2)) if k else (-12, 0), textcoords="offset points",
+                                   ha="center" if k else "right", va="center", fontsize=7))
+    base_x = -outer[0] / 2 - DRIVE_M
+    for j, place in enumerate(drawing["placements"]):
+        jx, jy = joints[j]
+        at = (jx, jy) if place == "joint" else (base_x - 1.2 * DRIVE_M * j, DRIVE_M / 2)
+        artists.append(ax.add_patch(Rectangle((at[0] - DRIVE_M / 2, at[1] - DRIVE_M / 2), DRIVE_M, DRIVE_M,
+                                              facecolor="#d95f02" if place == "joint" else "#1b9e77", alpha=0.85,
+                                              label="drive at its joint" if place == "joint" else
+                                              "drive on the base (belt)")))
+        if place == "base":
+            artists += ax.plot([at[0], jx], [at[1], jy], "--", color="#1b9e77", lw=1)
+        artists.append(ax.annotate(f"{j + 1}", at, ha="center", va="center", fontsize=7, color="w"))
+    artists += ax.plot([base_x - 1.2 * DRIVE_M * len(lengths), outer[0] / 2 + DRIVE_M], [0, 0], color="k", lw=2)
+    ax.set_aspect("equal")
+    ax.autoscale_view()
+    ax.set(xlabel="m", ylabel="m", title="the design to scale (pitch chain stretched out)")
+    handles = {h.get_label(): h for h in artists if isinstance(h, Rectangle) and h.get_label()[:1] not in ("", "_")}
+    ax.legend(handles.values(), handles.keys(), fontsize=7, loc="lower right")
+    return artists
+
+
+def plot_front(ax, front, chosen_kg=None):
+    """A front's points (dicts with ``moving_mass_kg`` and one more key) and the chosen design's mass.
+
+    >>> from matplotlib.figure import Figure
+    >>> fig = Figure()
+    >>> artists = plot_front(fig.subplots(), [{"moving_mass_kg": 3.0, "deflection_mm": 2.0},
+    ...                                       {"moving_mass_kg": 4.0, "deflection_mm": 1.0}], 3.0)
+    >>> fig.axes[0].get_ylabel(), len(artists)
+    ('deflection_mm', 2)
+    """
+    other = next(k for k in front[0] if k != "moving_mass_kg")
+    mass, value = [p["moving_mass_kg"] for p in front], [p[other] for p in front]
+    artists = ax.plot(mass, value, "o-", drawstyle="steps-post", label="front")
+    if chosen_kg is not None:
+        artists.append(ax.axvline(chosen_kg, color="k", ls=":", label="the design"))
+    ax.set(xlabel="moving mass, kg", ylabel=plain_text(other), title="Pareto front")
+    ax.legend(fontsize=7)
+    return artists
