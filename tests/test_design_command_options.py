@@ -121,7 +121,7 @@ def test_a_cartesian_task_is_solved_on_every_length_of_the_space(folder, capsys)
                                                        'length_m = [0.35, 0.45]\nlength_step_m = 0.05\n', 1))
     structure = load_structure()
     space = space_from_dict(read_toml(folder / "lengths.toml")[0]["design"], structure)
-    cycles = _duty_cycles(argparse.Namespace(task=str(folder / "task.toml"), trajectory=None), 4)
+    cycles = _duty_cycles(argparse.Namespace(task=str(folder / "task.toml"), trajectory=None), structure)
     problem = design_problem(structure, space, duty_cycles=cycles)
     qs = []
     for index, geometry in problem.geometry.items():   # each length's arm solved by the IK on its own
@@ -135,6 +135,11 @@ def test_a_cartesian_task_is_solved_on_every_length_of_the_space(folder, capsys)
     assert status == 0 and "24 designs" in out and "against a reach" in out
     rows = list(csv.DictReader(io.StringIO((folder / "task.csv").read_text())))
     assert float(rows[1]["length_m"]) in space.lengths_m[1]
+    far = TASK.replace("[0.40, -0.15, 0.25]", "[1.40, -0.15, 0.25]")       # out of every length's reach
+    (folder / "far.toml").write_text(far)
+    assert main(["design", "--space", str(folder / "lengths.toml"), "--task", str(folder / "far.toml")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("error: --task: on no length of the space: ") and "\n" not in err
 
 
 @pytest.mark.parametrize("argv, message", [
@@ -146,6 +151,8 @@ def test_a_cartesian_task_is_solved_on_every_length_of_the_space(folder, capsys)
     (["--scheduler", "http://host:8786"], "scheduler: 'http://host:8786' is not a Dask scheduler address"),
     (["--workers", "2", "--scheduler", "tcp://a:1"], "or scheduler (a running one), not both"),
     (["--report", "data/report.html"], "is inside the project's data folder"),
+    (["--task", "data/tasks/ur5_pick_and_place.toml"], "ur5_pick_and_place.toml: field 'seed_q': 6 values for a "
+     "robot of 4 joints"),
 ])
 def test_bad_combinations_are_one_line_errors(argv, message, capsys):
     assert main(["design", *argv]) == 2

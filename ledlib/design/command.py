@@ -92,21 +92,25 @@ def _number(option, value, low, high):
     return float(value)
 
 
-def _duty_cycles(args, n):
+def _duty_cycles(args, structure):
     """``duty_cycles(robot)`` of ``--task`` / ``--trajectory`` for :func:`~ledlib.design.problem.design_problem`,
-    or None (the paper's cases); the files are read here, once."""
+    or None (the paper's cases): the files read here, once; joint-space cycles built once (their errors
+    raised here), a Cartesian task solved by the IK on each geometry's arm."""
     if args.task is not None:
         from ..sizing.task_sizing import task_trajectory
         from ..workcell.task import load_task, task_motion
 
         task = load_task(args.task)
-        return lambda robot: [task_trajectory(task_motion(task, robot), task.name)]
-    if args.trajectory:
+        if task.space == "cartesian":
+            return lambda robot: [task_trajectory(task_motion(task, robot), task.name)]
+        cycles = [task_trajectory(task_motion(task, structure.robot), task.name)]
+    elif args.trajectory:
         from ..sizing.trajectory import read_trajectory_csv
 
-        cycles = [read_trajectory_csv(path, n) for path in args.trajectory]
-        return lambda robot: cycles
-    return None
+        cycles = [read_trajectory_csv(path, structure.n) for path in args.trajectory]
+    else:
+        return None
+    return lambda robot: cycles
 
 
 def run(args, figures=None):
@@ -165,7 +169,7 @@ def run(args, figures=None):
                                                                                  str(robot_path))
     rules = Rules(drive=DriveRules(**({} if bandwidth is None else {"bandwidth_rad_s": bandwidth})))
     notes = sys.stderr if "-" in (args.csv, args.report) else sys.stdout
-    duty_cycles = _duty_cycles(args, structure.n)   # the files read (and refused) before the cluster and catalog
+    duty_cycles = _duty_cycles(args, structure)   # the files read (and refused) before the cluster and catalog
     with design_executor(args.workers, args.scheduler) as (executor, dashboard):  # bad values refused before the work
         if dashboard:
             print(f"Dask dashboard: {dashboard}", file=notes)
@@ -173,6 +177,9 @@ def run(args, figures=None):
         problem = design_problem(structure, space, pair_table(catalog, rules), rules, load_workcell(args.workcell),
                                  objective=args.objective, duty_cycles=duty_cycles,
                                  max_deflection_m=MAX_DEFLECTION_M if deflection is None else deflection / 1000)
+        if duty_cycles is not None and all(g.why for g in problem.geometry.values()):
+            raise LedlibError(f"--{'task' if args.task else 'trajectory'}: on no length of the space: "
+                              f"{next(iter(problem.geometry.values())).why}")
         with search_progress(space.count()) as progress:
             found = solve(problem, executor, progress=progress)
     if found.design is None:

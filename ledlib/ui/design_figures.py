@@ -17,7 +17,7 @@ def design_figures(drawing, front=None):
 
     from ..viz.design import plot_design, plot_front
 
-    fig = Figure(figsize=(9, 4.5), layout="constrained")
+    fig = Figure(figsize=(9, 5.2), layout="constrained")
     plot_design(fig.subplots(), drawing)
     out = [("The chosen design to scale: tubes' outer size and length; drives at their joint or on the base", fig)]
     if front:

@@ -36,11 +36,15 @@ def plot_design(ax, drawing):
                                               edgecolor="k")))
         x += length
         joints.append((x, lengths[0]))
-    for k, (label, (jx, jy)) in enumerate(zip(drawing["labels"], joints, strict=False)):
-        middle = (0.0, lengths[0] / 2) if k == 0 else ((jx + joints[k + 1][0]) / 2, jy)
-        artists.append(ax.annotate(plain_text(f"link {k + 1}: {label}, {lengths[k]:g} m"), middle,
-                                   xytext=(0, -28 - 12 * (k % 2)) if k else (-12, 0), textcoords="offset points",
-                                   ha="center" if k else "right", va="center", fontsize=7))
+    for k, (jx, jy) in enumerate(joints[1:]):   # each tube named beside it, described under the axes
+        middle = (0.0, lengths[0] / 2) if k == 0 else ((joints[k][0] + jx) / 2, jy + outer[k] / 2)
+        artists.append(ax.annotate(f"link {k + 1}", middle, xytext=(8, 0) if k == 0 else (0, 3),
+                                   textcoords="offset points", ha="left" if k == 0 else "center",
+                                   va="center" if k == 0 else "bottom", fontsize=7))
+    described = [f"link {k + 1}: {label}, {length:g} m" for k, (label, length) in enumerate(zip(
+        drawing["labels"], lengths, strict=True))]
+    artists.append(ax.text(0.0, -0.16, plain_text("\n".join(described)), transform=ax.transAxes, va="top",
+                           fontsize=7))
     base_x = -outer[0] / 2 - DRIVE_M
     for j, place in enumerate(drawing["placements"]):
         jx, jy = joints[j]
