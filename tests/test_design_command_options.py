@@ -87,6 +87,16 @@ def test_a_two_worker_local_cluster_gives_the_serial_design_objective_and_counts
     assert "8 designs, 8 evaluated, 0 pruned, 15 boxes" in _counts(text)
 
 
+def test_a_running_scheduler_gives_the_serial_design(folder, serial, capsys):
+    from distributed import LocalCluster
+
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=":0") as cluster:
+        status, out = _design(capsys, "--space", str(folder / "space.toml"), "--scheduler", cluster.scheduler_address,
+                              "--csv", str(folder / "scheduler.csv"))
+    assert status == 0 and out.startswith("Dask dashboard: http")
+    assert (folder / "scheduler.csv").read_text() == serial[1]
+
+
 def _write_cycle(path, cycle):
     n = cycle.q.shape[1]
     header = ["t_s", *(f"{k}{j}" for k in ("q", "qd", "qdd") for j in range(1, n + 1)),
