@@ -29,7 +29,16 @@ def design_figures(drawing, front=None):
 
 def run_command(args):
     """``python -m ledlib design`` (:func:`ledlib.design.command.run`) with the report's figures drawn here
-    (drawing sits above the design layer; matplotlib is imported only when a report is drawn)."""
+    (drawing sits above the design layer; matplotlib is imported only when a report is drawn).
+
+    >>> import argparse
+    >>> from ledlib.design.command import add_arguments
+    >>> parser = argparse.ArgumentParser()
+    >>> add_arguments(parser)
+    >>> run_command(parser.parse_args(["--task", "a.toml", "--trajectory", "b.csv"]))
+    Traceback (most recent call last):
+    ledlib.errors.LedlibError: --task and --trajectory: give the duty cycle one way, not both
+    """
     from ..design.command import run
 
     return run(args, figures=design_figures)
