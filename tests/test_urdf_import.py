@@ -142,6 +142,8 @@ def joint(name, kind, parent, child, extra=""):
     (joint("j1", "revolute", "a", "x"), {}, "its child link 'x' is not a <link>"),
     (joint("j1", "revolute", "a", "b", '<origin xyz="0 nan 0"/>') + joint("j2", "revolute", "b", "c"), {},
      "joint 'j1' <origin>: xyz='0 nan 0' is not 3 finite numbers"),
+    (joint("j1", "revolute", "a", "b", '<origin xyz="1e300 0 0"/>') + joint("j2", "revolute", "b", "c"), {},
+     r"joint 'j1' <origin>: xyz='1e300 0 0' is beyond the 1000 m a robot file may give$"),
     (joint("j1", "revolute", "a", "b").replace('xyz="0 0 1"', 'xyz="0 0 0"') + joint("j2", "revolute", "b", "c"),
      {}, "joint 'j1' <axis>: xyz is the zero vector"),
     (joint("j1", "revolute", "a", "b", '<limit lower="1" upper="-1" effort="1" velocity="1"/>')

@@ -15,6 +15,9 @@ from ..validate import real_or_symbol
 from . import inertia as _inertia
 
 JOINT_KINDS = ("revolute", "prismatic", "fixed")
+#: The longest DH offset or link a robot file may give, m: far past any arm built (the longest, in
+#: space, are under 20 m), and where the dynamics' products of lengths stay finite floats.
+MAX_LENGTH_M = 1000.0
 
 
 def _scalar(value, where, field):

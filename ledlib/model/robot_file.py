@@ -60,7 +60,7 @@ from ..fields import file_fields, file_number, file_numbers, file_value
 from ..files import read_toml
 from .changes import LockRecord, _is_whole
 from .inertia import box_section, rod
-from .link import JOINT_KINDS, Link
+from .link import JOINT_KINDS, MAX_LENGTH_M, Link
 from .manipulator import Manipulator
 from .urdf import import_urdf
 
@@ -77,9 +77,6 @@ _LIMITS = {"revolute": (("position_limits_deg", "velocity_limit_deg_s", "effort_
 #: The largest gravity a robot file may give, m/s² (about 100 g): past any place an arm works, and
 #: far from where torques, their squares and their cubes leave the floats.
 MAX_GRAVITY_M_S2 = 1000.0
-#: The longest DH offset or link a robot file may give, m: far past any arm built (the longest, in
-#: space, are under 20 m), and where the dynamics' products of lengths stay finite floats.
-MAX_LENGTH_M = 1000.0
 #: Link's field names in its messages -> the file's keys.
 _FILE_KEYS = {"mass": "mass_kg", "com": "com_m", "inertia": "inertia_kg_m2"}
 

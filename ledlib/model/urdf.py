@@ -28,7 +28,7 @@ from ..errors import LedlibError
 from ..files import check_input_file, read_text
 from . import inertia as _inertia
 from .dh_from_axes import dh_from_axes
-from .link import Link
+from .link import MAX_LENGTH_M, Link
 from .manipulator import Manipulator
 
 MOVING = ("revolute", "continuous", "prismatic")
@@ -113,7 +113,7 @@ def printable(text):
     return "".join(c if c.isprintable() else repr(c)[1:-1] for c in str(text))
 
 
-def _numbers(element, attribute, count, where, default):
+def _numbers(element, attribute, count, where, default, largest_m=None):
     text = element.get(attribute) if element is not None else None
     if text is None:
         return np.array(default, dtype=float)
@@ -123,13 +123,15 @@ def _numbers(element, attribute, count, where, default):
         values = np.array([])
     if values.shape != (count,) or not np.isfinite(values).all():
         raise LedlibError(f"{where}: {attribute}={text[:60]!r} is not {count} finite number{'s' * (count > 1)}")
+    if largest_m is not None and np.abs(values).max() > largest_m:
+        raise LedlibError(f"{where}: {attribute}={text[:60]!r} is beyond the {largest_m:g} m a robot file may give")
     return values
 
 
 def _origin(element, where):
     """The 4 x 4 transform of an ``<origin xyz rpy>`` child (rpy: fixed-axis roll, pitch, yaw)."""
     origin = element.find("origin")
-    xyz = _numbers(origin, "xyz", 3, f"{where} <origin>", (0, 0, 0))
+    xyz = _numbers(origin, "xyz", 3, f"{where} <origin>", (0, 0, 0), largest_m=MAX_LENGTH_M)
     T = np.eye(4)
     T[:3, :3] = rpy_rotation(*_numbers(origin, "rpy", 3, f"{where} <origin>", (0, 0, 0)))
     T[:3, 3] = xyz
