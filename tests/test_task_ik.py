@@ -144,3 +144,20 @@ def test_bad_task_files_are_one_line_errors(change, message):
     with pytest.raises(LedlibError) as error:
         task_from_dict({**doc, **change}, "t.toml")
     assert message in str(error.value) and "\n" not in str(error.value)
+
+
+@pytest.mark.parametrize(("change", "message"), [
+    ({"duration_s": 0.001}, r"waypoint 'b': the move there lasts 0.01 s, 1 sample period at 100 Hz, fewer than the "
+                            r"10 a move needs \(its peak speed and acceleration fall between samples\): a duration_s "
+                            r"of 0.1 s or more, or rate_hz >= 1e\+04$"),
+    ({"rate": 1e-300}, r"waypoint 'b': the move there lasts 1e\+300 s, 1 sample period at 1e-300 Hz, fewer than "
+                       r"the 10"),
+])
+def test_a_move_too_short_to_sample_is_refused_not_sized_on_its_end_points(change, message):
+    # one period: the samples are the move's two ends, at rest, so its speed would read 0
+    law = {"kind": "quintic", "max_speed_rad_s": 1.0, "max_acceleration_rad_s2": 4.0, "min_segment_s": 0.0,
+           "rate_hz": change.get("rate", 100)}
+    end = {"name": "b", "q": [0.6, 0, 0, 0, 0], **{k: v for k, v in change.items() if k == "duration_s"}}
+    doc = {"space": "joint", "time_law": law, "waypoints": [{"name": "a", "q": [0.0] * 5, "dwell_s": 0.001}, end]}
+    with pytest.raises(LedlibError, match=r"^t.toml: " + message):
+        task_motion(task_from_dict(doc, "t.toml"), arm("so101"))

@@ -10,7 +10,8 @@ given, else the shortest time the ``[time_law]`` allows (its peak speed and acce
 and m/s² on the tool path for a Cartesian task, in rad/s and rad/s² on the largest joint move
 for a joint task, and at least ``min_segment_s``), rounded up to whole periods of the task's
 ``rate_hz``: the task's timing is its own, whatever rate it is then sampled at (a simulation's
-half-step grid).
+half-step grid). A move of fewer than ``MIN_SAMPLES_PER_SEGMENT`` (10) periods is refused, as
+the cases refuse one: its peak speed and acceleration would fall between the samples.
 
 :func:`task_motion` samples the task for one :class:`~ledlib.model.manipulator.Manipulator`.
 A joint task's lines are exact in q, q̇, q̈. A Cartesian task's tool moves on straight lines (its
@@ -33,7 +34,7 @@ from ..files import read_toml
 from ..model.urdf import rpy_rotation
 from .cell import _require, _table
 from .ik import rotation_from_vector, rotation_vector, solve_ik
-from .trajectory import cartesian_path, joint_path, limited_durations, snap_durations
+from .trajectory import MIN_SAMPLES_PER_SEGMENT, cartesian_path, joint_path, limited_durations, snap_durations
 
 SPACES = ("joint", "cartesian")
 #: Most samples of a Cartesian task (each an IK solve of about a millisecond).
@@ -218,7 +219,17 @@ def _schedule(task, points, lengths):
         if w.dwell_s > 0:
             rows.append(k)
             durations.append(w.dwell_s)
-    return np.asarray(points)[rows], np.array(rows), snap_durations(durations, task.rate_hz)
+    snapped = snap_durations(durations, task.rate_hz)
+    for k, (a, b) in enumerate(itertools.pairwise(rows)):
+        periods = snapped[k] * task.rate_hz
+        if a != b and periods < MIN_SAMPLES_PER_SEGMENT * (1 - 1e-9):
+            raise LedlibError(f"{task.source}: waypoint {task.waypoints[b].name!r}: the move there lasts "
+                              f"{snapped[k]:.4g} s, {periods:.0f} sample period{'s' * (round(periods) != 1)} at "
+                              f"{task.rate_hz:g} Hz, "
+                              f"fewer than the {MIN_SAMPLES_PER_SEGMENT} a move needs (its peak speed and acceleration "
+                              f"fall between samples): a duration_s of {MIN_SAMPLES_PER_SEGMENT / task.rate_hz:.4g} s "
+                              f"or more, or rate_hz >= {MIN_SAMPLES_PER_SEGMENT / durations[k]:.4g}")
+    return np.asarray(points)[rows], np.array(rows), snapped
 
 
 def _check_count(task, durations, rate, limit):
