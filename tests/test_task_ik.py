@@ -132,6 +132,8 @@ def test_an_unreachable_cartesian_waypoint_is_named():
     ({"waypoints": [{"xyz_m": [0, 0, float("nan")]}, {"xyz_m": [0, 0, 1]}]},
      "t.toml: waypoint '1': field 'xyz_m': nan is not finite"),
     ({"waypoints": [{"xyz_m": [0, 0, 0], "speed": 1}, {"xyz_m": [0, 0, 1]}]}, "unknown field 'speed'"),
+    ({"waypoints": [{"xyz_m": [1e300, 0, 0]}, {"xyz_m": [0, 0, 1]}]},
+     "t.toml: waypoint '1': field 'xyz_m': 1e+300 must be <= 1000"),
     ({"name": "two\nlines"}, "field 'name': expected a short printable text, got 'two\\nlines'"),
     ({"waypoints": [{"xyz_m": [0, 0, 0], "rotation": [[1, 0, 0], [0, 1, 0], [0, 0, 2]]}, {"xyz_m": [0, 0, 1]}]},
      "field 'rotation': not a rotation"),

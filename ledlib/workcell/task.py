@@ -32,7 +32,7 @@ from ..errors import LedlibError
 from ..fields import file_fields, file_number, file_numbers
 from ..files import read_toml
 from ..model.urdf import rpy_rotation
-from .cell import _require, _table
+from .cell import _metres, _require, _table
 from .ik import rotation_from_vector, rotation_vector, solve_ik
 from .trajectory import MIN_SAMPLES_PER_SEGMENT, cartesian_path, joint_path, limited_durations, snap_durations
 
@@ -121,7 +121,7 @@ def _waypoint(entry, space, where):
     if space == "joint":
         _require(entry, "q", where)
         return Waypoint(name, q=_numbers_list(entry, "q", where), dwell_s=dwell, duration_s=duration)
-    position = np.array(file_numbers(_require(entry, "xyz_m", where), (3,), "xyz_m", where))
+    position = np.array(_metres(_require(entry, "xyz_m", where), 3, where, "xyz_m"))
     if "rpy_deg" in entry and "rotation" in entry:
         raise LedlibError(f"{where}: give the orientation as rpy_deg or as rotation, not both")
     rotation = None
