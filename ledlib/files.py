@@ -75,7 +75,7 @@ def _read_bounded(path, kind, where):
 
 
 def read_text(path, kind):
-    """The UTF-8 text of a data file, and the path it was read from; a one-line error naming it.
+    """The UTF-8 text of a data file (without a leading byte order mark), and its path; a one-line error naming it.
 
     Parameters
     ----------
@@ -104,7 +104,7 @@ def read_text(path, kind):
     ledlib.errors.LedlibError: /dev/zero: is not a regular file (a device, FIFO or socket)
     """
     path = resolve(path)
-    raw = _read_bounded(path, kind, str(path))
+    raw = _read_bounded(path, kind, str(path)).removeprefix(b"\xef\xbb\xbf")   # a byte order mark (Excel, Notepad)
     try:
         return raw.decode("utf-8"), path
     except UnicodeDecodeError as err:

@@ -1,0 +1,47 @@
+"""Hostile inputs to this wave's features (catalogs, URDFs, tasks): each a correct result or one line."""
+
+import shutil
+
+import numpy as np
+import pytest
+
+from ledlib import LedlibError, load_robot
+from ledlib.files import DATA_DIR, read_text
+from ledlib.sizing import load_catalog
+from ledlib.sizing.trajectory import read_trajectory_csv
+from ledlib.workcell.task import load_task
+
+BOM = b"\xef\xbb\xbf"
+
+
+def with_bom(source, target):
+    target.write_bytes(BOM + source.read_bytes())
+    return target
+
+
+def test_a_byte_order_mark_is_not_part_of_the_text(tmp_path):
+    # Excel's "CSV UTF-8" and Windows editors write one; it made 'id' read as '\ufeffid', t_s go
+    # missing and TOML's first line an invalid statement
+    path = tmp_path / "x.csv"
+    path.write_bytes(BOM + b"t_s,q1\n")
+    assert read_text(path, "CSV")[0] == "t_s,q1\n"
+    path.write_bytes(BOM + b"t_s,q\xff")
+    with pytest.raises(LedlibError, match=r"x.csv: not UTF-8 text \(byte 0xff at position 5\)"):
+        read_text(path, "CSV")
+
+
+def test_files_with_a_byte_order_mark_read_as_without_it(tmp_path):
+    folder = tmp_path / "actuators"
+    shutil.copytree(DATA_DIR / "actuators", folder, ignore=shutil.ignore_patterns("mgdb"))
+    for table in folder.glob("*.csv"):
+        with_bom(DATA_DIR / "actuators" / table.name, table)
+    plain, marked = load_catalog(DATA_DIR / "actuators"), load_catalog(folder)
+    assert list(marked.gears["id"]) == list(plain.gears["id"]) and list(marked.motors["id"]) == list(plain.motors["id"])
+    robot = load_robot(with_bom(DATA_DIR / "robots" / "paper_arm.toml", tmp_path / "arm.toml"))
+    q = np.full(4, 0.3)
+    assert np.array_equal(robot.inertia_matrix(q), load_robot("data/robots/paper_arm.toml").inertia_matrix(q))
+    task = load_task(with_bom(DATA_DIR / "tasks" / "ur5_pick_and_place.toml", tmp_path / "task.toml"))
+    assert len(task.waypoints) == len(load_task("data/tasks/ur5_pick_and_place.toml").waypoints)
+    trajectory = tmp_path / "cycle.csv"
+    trajectory.write_bytes(BOM + b"t_s,q1,q2,q3,q4\n0,0,0,0,0\n0.5,0.1,0,0,0\n1,0.2,0,0,0\n")
+    assert read_trajectory_csv(trajectory, 4).q[-1].tolist() == [0.2, 0.0, 0.0, 0.0]
