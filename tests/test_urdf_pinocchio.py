@@ -27,6 +27,7 @@ CASES = {
     "so101 to the jaw": ("so_arm_description/urdf/so101.urdf", "moving_jaw_so101_v1_link"),
     "kinova": ("kinova_description/robots/kinova.urdf", "j2s6s200_end_effector"),
     "xarm7": ("xarm_description/urdf/xarm7.urdf", None),
+    "z1": ("z1_description/urdf/z1.urdf", "link06"),
 }
 SAMPLES, RTOL = 20, 1e-9
 
@@ -87,7 +88,7 @@ def test_an_imported_urdf_has_pinocchios_dynamics_and_tool_pose(case):
 def test_the_robots_tried_have_five_to_seven_joints_some_continuous():
     imported = {case: import_urdf(ROBOTS / file, tip=tip) for case, (file, tip) in CASES.items()}
     counts = {case: result.robot.n for case, result in imported.items()}
-    assert counts == {"ur5": 6, "panda": 7, "so101": 5, "so101 to the jaw": 6, "kinova": 6, "xarm7": 7}
+    assert counts == {"ur5": 6, "panda": 7, "so101": 5, "so101 to the jaw": 6, "kinova": 6, "xarm7": 7, "z1": 6}
     assert np.isinf(imported["kinova"].robot.position_limits).sum() == 6     # three continuous joints
     assert imported["panda"].held == ("panda_finger_joint1", "panda_finger_joint2")
 
