@@ -1,12 +1,16 @@
 """Hostile inputs to this wave's features (catalogs, URDFs, tasks): each a correct result or one line."""
 
 import shutil
+import tomllib
+import warnings
 
 import numpy as np
 import pytest
 
 from ledlib import LedlibError, load_robot
 from ledlib.files import DATA_DIR, read_text
+from ledlib.model.robot_file import robot_from_dict
+from ledlib.model.robot_toml import robot_toml
 from ledlib.sizing import load_catalog
 from ledlib.sizing.trajectory import read_trajectory_csv
 from ledlib.workcell.task import load_task
@@ -45,3 +49,20 @@ def test_files_with_a_byte_order_mark_read_as_without_it(tmp_path):
     trajectory = tmp_path / "cycle.csv"
     trajectory.write_bytes(BOM + b"t_s,q1,q2,q3,q4\n0,0,0,0,0\n0.5,0.1,0,0,0\n1,0.2,0,0,0\n")
     assert read_trajectory_csv(trajectory, 4).q[-1].tolist() == [0.2, 0.0, 0.0, 0.0]
+
+
+def test_a_urdf_limit_past_the_floats_in_degrees_writes_a_robot_toml_that_reads_back(tmp_path):
+    # upper = 1e308 rad is 5.7e309 deg: the file said inf and load_robot refused its own output
+    path = tmp_path / "arm.urdf"
+    path.write_text('<robot name="r"><link name="a"/><link name="b"><inertial><mass value="1"/><inertia ixx="0.1" '
+                    'ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link><joint name="j" type="revolute">'
+                    '<parent link="a"/><child link="b"/><axis xyz="0 0 1"/><limit lower="-1" upper="1e308" '
+                    'velocity="1.7e308" effort="5"/></joint></robot>')
+    robot = load_robot(path)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        text = robot_toml(robot)
+    again = robot_from_dict(tomllib.loads(text))
+    assert again.effort_limits.tolist() == [5.0] and np.isinf(again.velocity_limits).all()   # not given: unknown
+    assert again.position_limits.tolist() == [[-np.inf, np.inf]]   # a one-sided limit is not written
+    assert np.array_equal(again.inertia_matrix([0.2]), robot.inertia_matrix([0.2]))

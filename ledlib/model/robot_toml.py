@@ -38,6 +38,9 @@ def _array(values):
 def robot_toml(robot, name="robot", description=""):
     """The robot TOML text of a numeric Manipulator.
 
+    A joint limit not known (infinite, a position range open on one side, or past the floats in
+    the file's unit, such as a URDF's 1e308 rad in degrees) is left out: it reads back as unknown.
+
     Parameters
     ----------
     robot : Manipulator
@@ -74,9 +77,10 @@ def robot_toml(robot, name="robot", description=""):
             lines.append("physical_check = false")
         if link.moves:
             keys, to_si = _LIMITS[link.joint]
-            if np.isfinite(link.position_limits).all():
-                lines.append(f"{keys[0]} = {_array(np.asarray(link.position_limits) / to_si)}")
-            for key, value in ((keys[1], link.velocity_limit / to_si), (keys[2], link.effort_limit)):
+            position = [float(x) / to_si for x in link.position_limits]     # floats: past them is inf, no warning
+            if all(map(math.isfinite, position)):     # an infinite side (or past the floats in deg): not given
+                lines.append(f"{keys[0]} = {_array(position)}")
+            for key, value in ((keys[1], float(link.velocity_limit) / to_si), (keys[2], link.effort_limit)):
                 if math.isfinite(value):
                     lines.append(f"{key} = {_number(value)}")
     return "\n".join(lines) + "\n"
