@@ -101,6 +101,10 @@ def _pinocchio_loop(robot, q, qd, qdd):
     return lambda: pinocchio_inverse_dynamics(model, q, qd, qdd)
 
 
+#: The most joints :func:`benchmark` derives a closed form for (the Panda and the xArm7 have 7).
+MAX_CLOSED_FORM_JOINTS = 7
+
+
 def benchmark(samples=100_000, repeat=3, robot=None):
     """Time inverse dynamics of the paper's arm (or of ``robot``) by every available method.
 
@@ -113,7 +117,8 @@ def benchmark(samples=100_000, repeat=3, robot=None):
         Best of this many calls.
     robot : Manipulator, optional
         Any numeric robot (a robot file, an imported URDF) instead of the paper's arm; its closed
-        form row is then derived without simplification.
+        form row is then derived without simplification, for at most
+        :data:`MAX_CLOSED_FORM_JOINTS` joints (beyond, sympy's derivation would take minutes).
 
     Returns
     -------
@@ -137,17 +142,20 @@ def benchmark(samples=100_000, repeat=3, robot=None):
                   for i, v in enumerate(row, start=1)}
         values["g"] = -robot.gravity[2]
         closed_name = "ledlib closed form numeric() (sympy)"
-    else:
+    elif robot.n <= MAX_CLOSED_FORM_JOINTS:
         from .symbolic import closed_form
 
         closed, values = closed_form(robot, simplify=False).numeric(), {}
         closed_name = "ledlib closed form numeric() (sympy, unsimplified)"
+    else:
+        closed = None
     q, qd, qdd = _motion(robot.n, samples)
     runs = {
         "ledlib newton-euler (batched)": lambda: robot.inverse_dynamics(q, qd, qdd, method="newton-euler"),
         "ledlib lagrange-euler (batched)": lambda: robot.inverse_dynamics(q, qd, qdd, method="lagrange-euler"),
-        closed_name: lambda: closed.inverse_dynamics(q, qd, qdd, **values),
     }
+    if closed is not None:
+        runs[closed_name] = lambda: closed.inverse_dynamics(q, qd, qdd, **values)
     reference = _pinocchio_loop(robot, q, qd, qdd)
     if reference is not None:
         runs = {"pinocchio rnea (loop over samples)": reference, **runs}

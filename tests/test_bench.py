@@ -38,3 +38,11 @@ def test_bench_command_rejects_bad_counts(capsys):
     assert main(["bench", "--samples", "0"]) == 2
     err = capsys.readouterr().err
     assert err.startswith("error: ") and "--samples" in err and len(err.strip().splitlines()) == 1
+
+
+def test_a_long_chain_is_timed_without_its_closed_form():
+    # sympy's unsimplified closed form grows steeply with the joints (20 joints: 20 s, 50: minutes),
+    # so `bench --robot` on a long chain hung deriving it
+    table = bench.benchmark(samples=10, repeat=1, robot=bench.random_chain(bench.MAX_CLOSED_FORM_JOINTS + 1, seed=1))
+    assert not table["method"].str.contains("closed form").any()
+    assert (table["max_rel_diff"] < 1e-9).all() and len(table) >= 2
