@@ -111,7 +111,8 @@ def test_the_dh_frames_sit_on_the_given_axes_and_rebuild_the_tool():
 
 def write(tmp_path, body, name="arm.urdf"):
     path = tmp_path / name
-    path.write_text(f'<robot name="arm"><link name="a"/><link name="b"/><link name="c"/>{body}</robot>')
+    more = "".join(f'<link name="x{i}"/>' for i in range(30) if f'"x{i}"' in body)
+    path.write_text(f'<robot name="arm"><link name="a"/><link name="b"/><link name="c"/>{more}{body}</robot>')
     return path
 
 
@@ -139,6 +140,13 @@ def joint(name, kind, parent, child, extra=""):
      "found 0: none .the joints form a loop"),
     (joint("j1", "revolute", "a", "b") + joint("j2", "revolute", "a", "c"), {}, "2 leaf links below 'a'"),
     (joint("j1", "ball", "a", "b"), {}, "joint 'j1': type 'ball' is not one of"),
+    (joint("j1", "revolute", "a", "b") + joint("j1", "revolute", "b", "c"), {},
+     r"joint 'j1': a <joint> has the same name as another$"),
+    (joint("j1", "revolute", "a", "b").replace(' name="j1"', "") + joint("j2", "revolute", "b", "c"), {},
+     r"joint None: a <joint> has no name$"),
+    (joint("j1", "revolute", "a", "b") + joint("j2", "revolute", "b", "c")
+     + "".join(joint(f"f{i}", "fixed", "b", f"x{i}") for i in range(30)), {},
+     r"31 leaf links below 'a': [^;]*, \.\.\.; say which is the tip"),
     (joint("j1", "revolute", "a", "x"), {}, "its child link 'x' is not a <link>"),
     (joint("j1", "revolute", "a", "b", '<origin xyz="0 nan 0"/>') + joint("j2", "revolute", "b", "c"), {},
      "joint 'j1' <origin>: xyz='0 nan 0' is not 3 finite numbers"),

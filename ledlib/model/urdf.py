@@ -167,10 +167,13 @@ def _parse(text, source):
         if not name or name in links:
             raise LedlibError(f"{source}: a <link> has {'the same name as another' if name else 'no name'}: {name!r}")
         links[name] = element
-    joints = {}
+    joints, names = {}, set()
     for element in root.findall("joint"):
         name, kind = element.get("name"), element.get("type")
         where = f"{source}: joint {name!r}"
+        if not name or name in names:      # q passes by joint name: each names one joint
+            raise LedlibError(f"{where}: a <joint> has {'the same name as another' if name else 'no name'}")
+        names.add(name)
         parent, child = (element.find(tag).get("link") if element.find(tag) is not None else None
                          for tag in ("parent", "child"))
         if kind not in KINDS:
@@ -185,6 +188,11 @@ def _parse(text, source):
     return links, joints
 
 
+def _listed(names, most=12):
+    """Names for a message: the first ``most``, then ``...`` (a file may have thousands)."""
+    return ", ".join(map(printable, names[:most])) + (", ..." if len(names) > most else "")
+
+
 def _chain(links, joints, base, tip, source):
     """The link names from base to tip, and the children of every link."""
     children = {name: [] for name in links}
@@ -197,8 +205,7 @@ def _chain(links, joints, base, tip, source):
     base = roots[0] if base is None else base
     for role, name in (("base", base), ("tip", tip)):
         if name is not None and name not in links:
-            raise LedlibError(f"{source}: {role} link {name!r} is not in the file (links: "
-                              f"{', '.join(list(links)[:12])}{' ...' if len(links) > 12 else ''})")
+            raise LedlibError(f"{source}: {role} link {name!r} is not in the file (links: {_listed(list(links))})")
     if tip is None:
         below, leaves = [base], []
         while below:
@@ -206,7 +213,7 @@ def _chain(links, joints, base, tip, source):
             below += children[name]
             leaves += [] if children[name] else [name]
         if len(leaves) != 1:
-            raise LedlibError(f"{source}: {len(leaves)} leaf links below {base!r}: {', '.join(leaves)}; "
+            raise LedlibError(f"{source}: {len(leaves)} leaf links below {base!r}: {_listed(leaves)}; "
                               f"say which is the tip (tip=..., --tip)")
         tip = leaves[0]
     chain = [tip]
