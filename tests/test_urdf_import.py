@@ -186,6 +186,7 @@ def test_an_inconsistent_inertial_is_refused_naming_the_link_unless_opted_out(tm
     ('<?xml version="1.0"?><!DOCTYPE r [<!ENTITY a "aaaa"><!ENTITY b "&a;&a;&a;">]><robot name="&b;"/>',
      "refused: .*entit"),
     ("<sdf/>", "not a URDF: the root element is <sdf>"),
+    ('<robot xmlns:xacro="http://wiki.ros.org/xacro"/>', r"x.urdf: no <link> in the file$"),   # ur3.urdf, as shipped
 ])
 def test_malformed_files_are_refused_in_one_line(tmp_path, text, message):
     path = tmp_path / "x.urdf"

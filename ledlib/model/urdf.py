@@ -198,6 +198,8 @@ def _chain(links, joints, base, tip, source):
     children = {name: [] for name in links}
     for child, (_, element) in joints.items():
         children[element.find("parent").get("link")].append(child)
+    if not links:
+        raise LedlibError(f"{source}: no <link> in the file")
     roots = [name for name in links if name not in joints]
     if len(roots) != 1:
         raise LedlibError(f"{source}: expected one root link (a tree), found {len(roots)}: "
