@@ -111,7 +111,8 @@ def test_the_dh_frames_sit_on_the_given_axes_and_rebuild_the_tool():
 
 def write(tmp_path, body, name="arm.urdf"):
     path = tmp_path / name
-    path.write_text(f'<robot name="arm"><link name="a"/><link name="b"/><link name="c"/>{body}</robot>')
+    more = "".join(f'<link name="x{i}"/>' for i in range(30) if f'"x{i}"' in body)
+    path.write_text(f'<robot name="arm"><link name="a"/><link name="b"/><link name="c"/>{more}{body}</robot>')
     return path
 
 
@@ -139,9 +140,18 @@ def joint(name, kind, parent, child, extra=""):
      "found 0: none .the joints form a loop"),
     (joint("j1", "revolute", "a", "b") + joint("j2", "revolute", "a", "c"), {}, "2 leaf links below 'a'"),
     (joint("j1", "ball", "a", "b"), {}, "joint 'j1': type 'ball' is not one of"),
+    (joint("j1", "revolute", "a", "b") + joint("j1", "revolute", "b", "c"), {},
+     r"joint 'j1': a <joint> has the same name as another$"),
+    (joint("j1", "revolute", "a", "b").replace(' name="j1"', "") + joint("j2", "revolute", "b", "c"), {},
+     r"joint None: a <joint> has no name$"),
+    (joint("j1", "revolute", "a", "b") + joint("j2", "revolute", "b", "c")
+     + "".join(joint(f"f{i}", "fixed", "b", f"x{i}") for i in range(30)), {},
+     r"31 leaf links below 'a': [^;]*, \.\.\.; say which is the tip"),
     (joint("j1", "revolute", "a", "x"), {}, "its child link 'x' is not a <link>"),
     (joint("j1", "revolute", "a", "b", '<origin xyz="0 nan 0"/>') + joint("j2", "revolute", "b", "c"), {},
      "joint 'j1' <origin>: xyz='0 nan 0' is not 3 finite numbers"),
+    (joint("j1", "revolute", "a", "b", '<origin xyz="1e300 0 0"/>') + joint("j2", "revolute", "b", "c"), {},
+     r"joint 'j1' <origin>: xyz='1e300 0 0' is beyond the 1000 m a robot file may give$"),
     (joint("j1", "revolute", "a", "b").replace('xyz="0 0 1"', 'xyz="0 0 0"') + joint("j2", "revolute", "b", "c"),
      {}, "joint 'j1' <axis>: xyz is the zero vector"),
     (joint("j1", "revolute", "a", "b", '<limit lower="1" upper="-1" effort="1" velocity="1"/>')
@@ -176,6 +186,7 @@ def test_an_inconsistent_inertial_is_refused_naming_the_link_unless_opted_out(tm
     ('<?xml version="1.0"?><!DOCTYPE r [<!ENTITY a "aaaa"><!ENTITY b "&a;&a;&a;">]><robot name="&b;"/>',
      "refused: .*entit"),
     ("<sdf/>", "not a URDF: the root element is <sdf>"),
+    ('<robot xmlns:xacro="http://wiki.ros.org/xacro"/>', r"x.urdf: no <link> in the file$"),   # ur3.urdf, as shipped
 ])
 def test_malformed_files_are_refused_in_one_line(tmp_path, text, message):
     path = tmp_path / "x.urdf"

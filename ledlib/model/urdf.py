@@ -28,7 +28,7 @@ from ..errors import LedlibError
 from ..files import check_input_file, read_text
 from . import inertia as _inertia
 from .dh_from_axes import dh_from_axes
-from .link import Link
+from .link import MAX_LENGTH_M, Link
 from .manipulator import Manipulator
 
 MOVING = ("revolute", "continuous", "prismatic")
@@ -113,7 +113,7 @@ def printable(text):
     return "".join(c if c.isprintable() else repr(c)[1:-1] for c in str(text))
 
 
-def _numbers(element, attribute, count, where, default):
+def _numbers(element, attribute, count, where, default, largest_m=None):
     text = element.get(attribute) if element is not None else None
     if text is None:
         return np.array(default, dtype=float)
@@ -123,13 +123,15 @@ def _numbers(element, attribute, count, where, default):
         values = np.array([])
     if values.shape != (count,) or not np.isfinite(values).all():
         raise LedlibError(f"{where}: {attribute}={text[:60]!r} is not {count} finite number{'s' * (count > 1)}")
+    if largest_m is not None and np.abs(values).max() > largest_m:
+        raise LedlibError(f"{where}: {attribute}={text[:60]!r} is beyond the {largest_m:g} m a robot file may give")
     return values
 
 
 def _origin(element, where):
     """The 4 x 4 transform of an ``<origin xyz rpy>`` child (rpy: fixed-axis roll, pitch, yaw)."""
     origin = element.find("origin")
-    xyz = _numbers(origin, "xyz", 3, f"{where} <origin>", (0, 0, 0))
+    xyz = _numbers(origin, "xyz", 3, f"{where} <origin>", (0, 0, 0), largest_m=MAX_LENGTH_M)
     T = np.eye(4)
     T[:3, :3] = rpy_rotation(*_numbers(origin, "rpy", 3, f"{where} <origin>", (0, 0, 0)))
     T[:3, 3] = xyz
@@ -165,10 +167,13 @@ def _parse(text, source):
         if not name or name in links:
             raise LedlibError(f"{source}: a <link> has {'the same name as another' if name else 'no name'}: {name!r}")
         links[name] = element
-    joints = {}
+    joints, names = {}, set()
     for element in root.findall("joint"):
         name, kind = element.get("name"), element.get("type")
         where = f"{source}: joint {name!r}"
+        if not name or name in names:      # q passes by joint name: each names one joint
+            raise LedlibError(f"{where}: a <joint> has {'the same name as another' if name else 'no name'}")
+        names.add(name)
         parent, child = (element.find(tag).get("link") if element.find(tag) is not None else None
                          for tag in ("parent", "child"))
         if kind not in KINDS:
@@ -183,11 +188,18 @@ def _parse(text, source):
     return links, joints
 
 
+def _listed(names, most=12):
+    """Names for a message: the first ``most``, then ``...`` (a file may have thousands)."""
+    return ", ".join(map(printable, names[:most])) + (", ..." if len(names) > most else "")
+
+
 def _chain(links, joints, base, tip, source):
     """The link names from base to tip, and the children of every link."""
     children = {name: [] for name in links}
     for child, (_, element) in joints.items():
         children[element.find("parent").get("link")].append(child)
+    if not links:
+        raise LedlibError(f"{source}: no <link> in the file")
     roots = [name for name in links if name not in joints]
     if len(roots) != 1:
         raise LedlibError(f"{source}: expected one root link (a tree), found {len(roots)}: "
@@ -195,8 +207,7 @@ def _chain(links, joints, base, tip, source):
     base = roots[0] if base is None else base
     for role, name in (("base", base), ("tip", tip)):
         if name is not None and name not in links:
-            raise LedlibError(f"{source}: {role} link {name!r} is not in the file (links: "
-                              f"{', '.join(list(links)[:12])}{' ...' if len(links) > 12 else ''})")
+            raise LedlibError(f"{source}: {role} link {name!r} is not in the file (links: {_listed(list(links))})")
     if tip is None:
         below, leaves = [base], []
         while below:
@@ -204,7 +215,7 @@ def _chain(links, joints, base, tip, source):
             below += children[name]
             leaves += [] if children[name] else [name]
         if len(leaves) != 1:
-            raise LedlibError(f"{source}: {len(leaves)} leaf links below {base!r}: {', '.join(leaves)}; "
+            raise LedlibError(f"{source}: {len(leaves)} leaf links below {base!r}: {_listed(leaves)}; "
                               f"say which is the tip (tip=..., --tip)")
         tip = leaves[0]
     chain = [tip]
