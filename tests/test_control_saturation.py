@@ -25,7 +25,11 @@ ACCURACY_NM = 0.1        # the joint torques, N·m: measured 0.016 saturating, 0
 
 
 class _Motion:
-    """The case's reference at speed s at any time: quintic Hermite pieces between exact samples."""
+    """The case's reference at speed s at any time: quintic Hermite pieces between exact samples.
+
+    Each piece's coefficients (in u = (t − t_i) / h) are worked out once, so a call is one lookup and
+    three small dot products (the integrator asks ~60,000 times).
+    """
 
     def __init__(self, table, speed, horizon_s):
         end = float(table.t[-1])
@@ -33,20 +37,26 @@ class _Motion:
                            np.asarray(table.starts, dtype=float) / speed)       # the route points are knots
         self.t = knots[knots <= horizon_s]
         q, qd, qdd = evaluate_case(table, np.minimum(self.t * speed, end))
-        self.q, self.qd, self.qdd = q, qd * speed, qdd * speed**2
+        qd, qdd = qd * speed, qdd * speed**2
+        self.h = np.diff(self.t)
+        h = self.h[:, None]
+        p0, v0, a0, p1, v1, a1 = q[:-1], h * qd[:-1], h**2 * qdd[:-1], q[1:], h * qd[1:], h**2 * qdd[1:]
+        self.c = np.stack([p0, v0, a0 / 2, 10 * (p1 - p0) - 6 * v0 - 4 * v1 - 1.5 * a0 + 0.5 * a1,
+                           -15 * (p1 - p0) + 8 * v0 + 7 * v1 + 1.5 * a0 - a1,
+                           6 * (p1 - p0) - 3 * v0 - 3 * v1 - 0.5 * a0 + 0.5 * a1], axis=1)   # (pieces, 6, n)
 
     def __call__(self, t):
         i = int(np.clip(np.searchsorted(self.t, t, side="right") - 1, 0, len(self.t) - 2))
-        h = self.t[i + 1] - self.t[i]
+        c, h = self.c[i], self.h[i]
         u = (t - self.t[i]) / h
-        p0, v0, a0, p1, v1, a1 = self.q[i], h * self.qd[i], h**2 * self.qdd[i], self.q[i + 1], \
-            h * self.qd[i + 1], h**2 * self.qdd[i + 1]
-        c = [p0, v0, a0 / 2, 10 * (p1 - p0) - 6 * v0 - 4 * v1 - 1.5 * a0 + 0.5 * a1,
-             -15 * (p1 - p0) + 8 * v0 + 7 * v1 + 1.5 * a0 - a1, 6 * (p1 - p0) - 3 * v0 - 3 * v1 - 0.5 * a0 + 0.5 * a1]
-        q = sum(ci * u**k for k, ci in enumerate(c))
-        qd = sum(k * ci * u ** (k - 1) for k, ci in enumerate(c) if k) / h
-        qdd = sum(k * (k - 1) * ci * u ** (k - 2) for k, ci in enumerate(c) if k > 1) / h**2
+        powers = u ** _POWERS
+        q = powers @ c
+        qd = (_POWERS[1:] * powers[:-1]) @ c[1:] / h
+        qdd = (_POWERS[2:] * _POWERS[1:-1] * powers[:-2]) @ c[2:] / h**2
         return q, qd, qdd
+
+
+_POWERS = np.arange(6.0)
 
 
 def _closed_loop(drives, controller, motion):
@@ -60,9 +70,10 @@ def _closed_loop(drives, controller, motion):
         D, h, C = (x[0] for x in model.coefficients(q[None], qd[None]))
         q_r, qd_r, qdd_r = motion(t)
         v = qdd_r + kd * (qd_r - qd) + kp * (q_r - q)
-        command = ((reflected + np.diag(D)) * v + h + C + drives.friction(qd)) / gain
+        friction = drives.friction(qd)
+        command = ((reflected + np.diag(D)) * v + h + C + friction) / gain
         tau = np.clip(command, -limit, limit)
-        qdd = np.linalg.solve(D + np.diag(reflected), gain * tau - h - C - drives.friction(qd))
+        qdd = np.linalg.solve(D + np.diag(reflected), gain * tau - h - C - friction)
         return np.concatenate([qd, qdd]), gain * tau
 
     return rate
@@ -79,19 +90,24 @@ _B4 = np.array([5179 / 57600, 0, 7571 / 16695, 393 / 640, -92097 / 339200, 187 /
 
 
 def _dormand_prince(rate, y0, times, rtol=1e-10, atol=1e-12):
-    """y at each of ``times`` (the first is the start), adaptive steps that land on every output time."""
+    """y at each of ``times`` (the first is the start), adaptive steps that land on every output time.
+
+    First same as last: the seventh stage of an accepted step is ẏ at its end (``_A[6]`` is ``_B5``),
+    the first stage of the next step; a rejected step keeps its first stage.
+    """
     t, y, h, out = times[0], np.array(y0, dtype=float), 1e-4, [np.array(y0, dtype=float)]
+    first = rate(t, y)[0]
     for target in times[1:]:
         while t < target - 1e-15:
             h = min(h, target - t)
-            k = []
-            for i in range(7):
+            k = [first]
+            for i in range(1, 7):
                 k.append(rate(t + _C[i] * h, y + h * sum(a * kk for a, kk in zip(_A[i], k, strict=False)))[0])
             y5 = y + h * sum(b * kk for b, kk in zip(_B5, k, strict=True))
             y4 = y + h * sum(b * kk for b, kk in zip(_B4, k, strict=True))
             error = np.max(np.abs(y5 - y4) / (atol + rtol * np.maximum(np.abs(y), np.abs(y5))))
             if error <= 1:
-                t, y = t + h, y5
+                t, y, first = t + h, y5, k[6]
             h *= min(5.0, max(0.2, 0.9 * error ** -0.2)) if error > 0 else 5.0
         t = target
         out.append(y.copy())
