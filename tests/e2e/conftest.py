@@ -13,6 +13,7 @@ a headless Chromium (Debian's ``/usr/bin/chromium``) driven by Playwright, and t
   is kept when the test fails and removed when it passes. ``artifacts/`` is git-ignored.
 """
 
+import fcntl
 import json
 import os
 import secrets
@@ -176,16 +177,34 @@ def artifacts():
     return ARTIFACTS
 
 
+def _write_artifact(path, merge, value):
+    """Write ``value`` as JSON to ``path``; under pytest-xdist, with what another worker of this run wrote there.
+
+    The two browser-test modules may run on two workers, each with its own session fixtures: the
+    second to finish merges its part into the first's (``merge(theirs, ours)``) instead of replacing it
+    (``<name>.run`` beside the file names the run that wrote it). Returns what was written.
+    """
+    run, stamp = os.environ.get("PYTEST_XDIST_TESTRUNUID", ""), path.with_suffix(".run")
+    with open(path.with_suffix(".lock"), "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if run and stamp.is_file() and stamp.read_text() == run and path.is_file():
+            value = merge(json.loads(path.read_text()), value)
+        path.write_text(json.dumps(value, indent=1) + "\n")
+        stamp.write_text(run)
+    return value
+
+
 @pytest.fixture(scope="session")
 def redraw_samples(artifacts):
     """Every redraw time measured (dicts: notebook, input, seconds); written to ``artifacts/redraw-times.json``."""
     from lab_ui import summarize
     samples = []
     yield samples
-    summary = summarize(samples)
-    (artifacts / "redraw-times.json").write_text(json.dumps({"goal_s": 0.2, "summary": summary, "samples": samples},
-                                                            indent=1) + "\n")
-    print(f"\nredraw times (s), slider input to new figure: {json.dumps(summary)}")
+    samples = _write_artifact(artifacts / "redraw-times.json",
+                              lambda theirs, ours: {"goal_s": 0.2, "samples": theirs["samples"] + ours["samples"],
+                                                    "summary": summarize(theirs["samples"] + ours["samples"])},
+                              {"goal_s": 0.2, "summary": summarize(samples), "samples": samples})["samples"]
+    print(f"\nredraw times (s), slider input to new figure: {json.dumps(summarize(samples))}")
 
 
 @pytest.fixture(scope="session")
@@ -193,7 +212,7 @@ def run_times(artifacts):
     """Seconds Run All Cells took, per notebook; written to ``artifacts/run-all-times.json``."""
     times = {}
     yield times
-    (artifacts / "run-all-times.json").write_text(json.dumps(times, indent=1) + "\n")
+    _write_artifact(artifacts / "run-all-times.json", lambda theirs, ours: theirs | ours, times)
 
 
 @pytest.fixture(scope="session")
@@ -201,7 +220,7 @@ def layout_log(artifacts):
     """Per page and viewport, the geometry of what was screenshotted; written to ``artifacts/layout.json``."""
     log = {}
     yield log
-    (artifacts / "layout.json").write_text(json.dumps(log, indent=1) + "\n")
+    _write_artifact(artifacts / "layout.json", lambda theirs, ours: theirs | ours, log)
 
 
 # The servers and the browser last one test module each: Playwright's sync API keeps an asyncio
