@@ -30,6 +30,8 @@ and checks, never a copy of them) and below the figures and panels. Cut by job:
                            ``LocalCluster``, a running cluster; its tqdm bar
 :mod:`.front`              the exact Pareto front of two objectives by one branch and bound that
                            keeps the non-dominated designs met
-:mod:`.nsga`               the comparison: pymoo's NSGA-II on the same integer problem
+:mod:`.fronts`             the arm's fronts: moving mass against the tool's deflection, and against
+                           the cycle time (a move-time level as one more variable); their CSV
+:mod:`.nsga`               the comparison: pymoo's NSGA-II on the same integer problem, and on the arm
 =========================  =========================================================================
 """

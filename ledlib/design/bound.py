@@ -64,14 +64,22 @@ def box_bound(problem, lo, hi):
 
 def relaxed_bound(problem, lo, hi):
     """The relaxation alone (see the module text): a lower bound and infeasible-for-sure, (B,) each."""
+    best, _, infeasible = relaxed_bounds(problem, lo, hi)
+    return best, infeasible
+
+
+def relaxed_bounds(problem, lo, hi):
+    """The relaxation's lower bound of the objective, of the tool's static deflection, m (what the
+    deflection check of the most favourable corner computes), and infeasible-for-sure, (B,) each."""
     n = problem.n
-    best = np.full(len(lo), np.inf)
+    best, deflection = np.full(len(lo), np.inf), np.full(len(lo), np.inf)
     for key, geometry in problem.geometry.items():
         inside = np.all((lo[:, n:2 * n] <= key) & (np.array(key) <= hi[:, n:2 * n]), axis=1)
         if inside.any() and geometry.blocks and geometry.reach_m >= 0:
             rows = np.flatnonzero(inside)
-            best[rows] = np.minimum(best[rows], _scenario(problem, geometry, lo[rows], hi[rows]))
-    return best, ~np.isfinite(best)
+            value, least = _scenario(problem, geometry, lo[rows], hi[rows])
+            best[rows], deflection[rows] = np.minimum(best[rows], value), np.minimum(deflection[rows], least)
+    return best, deflection, ~np.isfinite(best)
 
 
 def _interval(ranges, theta_lo, theta_hi):
@@ -164,13 +172,15 @@ def _scenario(problem, geometry, lo, hi):
     belt_c = np.array([0.0 if b is None else 1 / b.stiffness_Nm_per_rad for b in belts])
     fails = ~np.isfinite(d_lo).all(axis=1) | ~np.isfinite(stiff).all(axis=1)
     stiff = np.where(np.isfinite(stiff), stiff, 1.0)  # (those boxes fail already)
-    fails |= _structure_fails(problem, geometry, ol, oh, theta_lo, theta_hi, tubes[0], tips_lo, fixed,
-                              1 / (1 / stiff + only_base * belt_c))
+    structure_fails, deflection = _structure_fails(problem, geometry, ol, oh, theta_lo, theta_hi, tubes[0], tips_lo,
+                                                   fixed, 1 / (1 / stiff + only_base * belt_c))
+    fails |= structure_fails
     drives = _coupled_drives(problem, geometry, ol, oh, tubes[0], tips_lo, fixed, allowed, can_joint, can_base,
                              arm_drive, belt_kg, belt_c)
     if problem.objective == "mass":
         value = np.maximum(value, tubes[0].sum(1) + drives + fixed.sum(1))
-    return np.where(fails | ~np.isfinite(drives), np.inf, value)
+    fails |= ~np.isfinite(drives)
+    return np.where(fails, np.inf, value), np.where(fails, np.inf, deflection)
 
 
 def _coupled_drives(problem, geometry, ol, oh, tubes_lo, tips_lo, fixed, allowed, can_joint, can_base, arm_drive,
@@ -314,7 +324,8 @@ def _motor_passes(blocks, j, gear, pairs, index, rules, greatest=False):
 
 
 def _structure_fails(problem, geometry, ol, oh, theta_lo, theta_hi, tubes_lo, tips_lo, fixed, stiff):
-    """Boxes (R,) whose most favourable corner fails a structural check (see the module text)."""
+    """Boxes (R,) whose most favourable corner fails a structural check (see the module text), and that
+    corner's tool deflection, m (R,): at most every design's of the box."""
     n = problem.n
     least = np.zeros((len(ol), n, 3))
     for blocks in geometry.blocks:  # (nb, n, 3, K)
@@ -332,6 +343,6 @@ def _structure_fails(problem, geometry, ol, oh, theta_lo, theta_hi, tubes_lo, ti
     EI = _greatest_EI(problem, ol, oh)
     tips = _lumped_tips(s, tips_lo, fixed)
     K = stiff[:, 1:]
-    fails |= tool_deflection_m(L, EI, G_M_S2 * tubes_lo[:, 1:], G_M_S2 * tips, 1 / K) > problem.max_deflection_m
+    deflection = tool_deflection_m(L, EI, G_M_S2 * tubes_lo[:, 1:], G_M_S2 * tips, 1 / K)
     frequency = lowest_natural_frequency_rad_s(L, tubes_lo[:, 1:], tips, lumped_compliance(L, EI, K))
-    return fails | (frequency < problem.frequency_rad_s)
+    return fails | (deflection > problem.max_deflection_m) | (frequency < problem.frequency_rad_s), deflection

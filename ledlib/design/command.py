@@ -29,7 +29,9 @@ The space is the robot file's [design] table, or --space FILE (default, when the
 has none: data/design/paper_arm_space.toml). --objective energy minimises the positive work
 the drives deliver per cycle instead of the moving mass (links, carried drives, belts, frozen
 bodies). --toml writes the design as a robot file that python -m ledlib size --robot reads back
-to the same drives and margins; --csv one row per link and joint with moving_mass_kg.
+to the same drives and margins; --csv one row per link and joint with moving_mass_kg; --front
+the exact Pareto front of moving mass against the tool's deflection (within the limit), one row
+per front point: each link's and joint's choices, moving_mass_kg, tool_deflection_m.
 """
 
 
@@ -59,6 +61,8 @@ def add_arguments(parser):
                         help="the control bandwidth, rad/s: joints and arm must ring above 3 W (default 20)")
     parser.add_argument("--toml", default=None, metavar="PATH", help="write the design as a robot TOML file")
     parser.add_argument("--csv", default=None, metavar="PATH", help="write one row per link and joint ('-': stdout)")
+    parser.add_argument("--front", default=None, metavar="PATH",
+                        help="write the exact Pareto front of moving mass against the tool's deflection as CSV")
 
 
 def _number(option, value, low, high):
@@ -97,7 +101,7 @@ def run(args):
     read = [f for folder in folders for f in (folder, *_subfolders(folder))]
     inputs = [("--robot", args.robot), ("--workcell", args.workcell), ("--space", space_file or args.robot)] + [
         ("--catalog", f, "*.csv") for f in read]
-    check_output_targets([("--toml", args.toml), ("--csv", args.csv)], inputs)
+    check_output_targets([("--toml", args.toml), ("--csv", args.csv), ("--front", args.front)], inputs)
     from ..sizing.catalogs import load_catalogs
     from ..sizing.checks import Rules, pair_table
     from ..sizing.drive_limits import DriveRules
@@ -117,7 +121,7 @@ def run(args):
     problem = design_problem(structure, space, pair_table(catalog, rules), rules, load_workcell(args.workcell),
                              objective=args.objective,
                              max_deflection_m=MAX_DEFLECTION_M if deflection is None else deflection / 1000)
-    notes = sys.stderr if args.csv == "-" else sys.stdout
+    notes = sys.stderr if "-" in (args.csv, args.front) else sys.stdout
     found = solve(problem)
     if found.design is None:
         print(f"no feasible design in {space.source}: every one of its {space.count():,} designs fails a check "
@@ -126,9 +130,24 @@ def run(args):
     text, toml, rows = describe(problem, found, catalog, robot_path)
     print(text, file=notes)
     outputs = [(o, p, v) for o, p, v in (("--toml", args.toml, toml), ("--csv", args.csv, rows)) if p is not None]
+    outputs += front_output(problem, args.front, notes)
     for (option, _, _), where in zip(outputs, write_outputs(outputs), strict=True):
-        print(f"wrote {'the design' if option == '--toml' else 'its rows'} to {where}", file=notes)
+        what = {"--toml": "the design", "--csv": "its rows", "--front": "the mass-deflection front"}[option]
+        print(f"wrote {what} to {where}", file=notes)
     return 0
+
+
+def front_output(problem, path, notes):
+    """``[("--front", path, csv)]``: the exact mass-deflection front of ``problem`` (:mod:`.fronts`), its size
+    printed to ``notes``; ``[]`` without a path."""
+    if path is None:
+        return []
+    from .fronts import deflection_front, front_csv, front_rows
+
+    front = deflection_front(problem)
+    print(f"mass-deflection front: {len(front.designs)} designs, {'proven' if front.proven else 'not proven'} "
+          f"({front.evaluated:,} evaluated, {front.boxes:,} boxes)", file=notes)
+    return [("--front", path, front_csv(front_rows(problem, front)))]
 
 
 def csv_text(rows):

@@ -9,8 +9,10 @@ evaluations, and reports the best feasible design it met. A fixed seed makes it 
 With one objective NSGA-II's ranking reduces to sorting by the objective, the feasible first.
 :func:`nsga2_front` runs it on two objectives (the problem of
 :func:`~ledlib.design.front.pareto_front`) and returns the non-dominated designs it met.
+:func:`versus_nsga2` runs both on an arm's design problem at equal evaluations.
 """
 
+import functools
 import time
 from dataclasses import dataclass
 
@@ -150,3 +152,51 @@ def nsga2_front(sizes, bounds, evaluations, population=40, seed=0):
             least_2 = values[k, 1]
     return GeneticFront(tuple(tuple(int(i) for i in designs[k]) for k in kept), values[kept, 0], values[kept, 1],
                         len(designs), seconds)
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """The bounded search's :class:`~ledlib.design.solve.Optimum` beside NSGA-II's :class:`GeneticResult`
+    at the same number of evaluations (every box the search bounded counts as one)."""
+
+    ours: object
+    genetic: GeneticResult
+
+    @property
+    def excess_kg(self):
+        """How much heavier NSGA-II's best is than the proven optimum (inf: it met no feasible design)."""
+        return self.genetic.objective - self.ours.objective
+
+    @property
+    def speedup(self):
+        """NSGA-II's run time over the bounded search's (both on the same evaluator, in this process)."""
+        return self.genetic.seconds / self.ours.seconds
+
+
+def versus_nsga2(problem, population=40, seed=0, executor=None):
+    """Solve an arm's :class:`~ledlib.design.problem.DesignProblem` and run NSGA-II on it for as many
+    evaluations as the search bounded boxes (its exact evaluations are single-design boxes; a box's
+    bound costs about an evaluation), each NSGA-II evaluation the exact one
+    (:func:`~ledlib.design.bound.box_bound` on a single design).
+
+    Returns
+    -------
+    Comparison
+
+    Examples
+    --------
+    >>> from ledlib.sizing import load_structure
+    >>> from ledlib.design.problem import design_problem
+    >>> from ledlib.design.space import space_from_dict
+    >>> s = load_structure()
+    >>> links = [{"sections": ["SHS 40x40x2 EN 10219", "SHS 50x50x2 EN 10219", "SHS 60x60x3 EN 10219"]}] * 4
+    >>> c = versus_nsga2(design_problem(s, space_from_dict({"links": links}, s)), population=4)
+    >>> c.ours.proven, c.excess_kg >= 0, c.genetic.evaluations >= c.ours.boxes
+    (True, True, True)
+    """
+    from .bound import box_bound
+    from .solve import solve
+
+    ours = solve(problem, executor)
+    genetic = nsga2_search(problem.sizes, functools.partial(box_bound, problem), ours.boxes, population, seed)
+    return Comparison(ours, genetic)

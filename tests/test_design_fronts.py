@@ -1,0 +1,143 @@
+"""The arm's Pareto fronts against brute force, the deflection bound against every design of a box,
+``design --front``, and the bounded search against NSGA-II on a reduced space of the paper's arm."""
+
+import csv
+import io
+import itertools
+
+import numpy as np
+import pytest
+
+from ledlib.cli import main
+from ledlib.design.bound import relaxed_bounds
+from ledlib.design.evaluate import evaluate_designs
+from ledlib.design.fronts import cycle_front, deflection_front, front_csv, front_rows, timed_problem
+from ledlib.design.nsga import versus_nsga2
+from ledlib.design.problem import design_problem
+from ledlib.design.space import space_from_dict
+from ledlib.sizing import load_structure
+
+SECTIONS = ["SHS 40x40x2 EN 10219", "SHS 60x60x3 EN 10219", "SHS 80x80x4 EN 10210"]
+CFRP = {"materials": ["cfrp_quasi_isotropic"], "section": "box_tube", "outer_m": [0.05, 0.05], "step_m": 0.01,
+        "wall_m": [0.002, 0.002], "wall_step_m": 0.001}
+BELT = {"belt_efficiency": 0.95, "belt_mass_kg": 0.3, "belt_inertia_kgm2": 1e-4, "belt_stiffness_Nm_per_rad": 2e4}
+
+
+LINKS = [{"sections": SECTIONS[:2]}, {"sections": SECTIONS, "length_m": [0.40, 0.45], "length_step_m": 0.05} | CFRP,
+         {"sections": SECTIONS[1:]}, {"sections": SECTIONS[:1]} | CFRP]
+JOINTS = [{"joint": 4, "placements": ["joint", "base"]} | BELT]
+
+
+def small_space(structure):
+    """A few options per link, two upper-arm lengths, joint 4 at its joint or on the base: 128 designs."""
+    return space_from_dict({"links": LINKS, "joints": JOINTS}, structure)
+
+
+def toml_text(table):
+    """A [design] table as TOML (lists of strings and numbers; a CFRP entry's material list)."""
+    def value(v):
+        return "[" + ", ".join(value(x) for x in v) + "]" if isinstance(v, list) else (
+            f'"{v}"' if isinstance(v, str) else repr(v))
+    return "[design]\n" + "".join(f"[[design.{key}]]\n" + "".join(f"{k} = {value(v)}\n" for k, v in entry.items())
+                                  for key in ("links", "joints") for entry in table[key])
+
+
+def brute_force_front(pairs):
+    """The non-dominated objective pairs of a list, by comparing every pair with every other."""
+    pairs = set(pairs)
+    return sorted(a for a in pairs if not any(b[0] <= a[0] and b[1] <= a[1] and b != a for b in pairs))
+
+
+def assert_no_dominated_point(front):
+    points = list(zip(front.objective_1, front.objective_2, strict=True))
+    for a, b in itertools.permutations(points, 2):
+        assert not (a[0] <= b[0] and a[1] <= b[1]), f"{a} dominates {b}"
+
+
+@pytest.fixture(scope="module")
+def small():
+    structure = load_structure()
+    problem = design_problem(structure, small_space(structure), max_deflection_m=0.01)
+    return structure, problem, deflection_front(problem)
+
+
+def test_the_mass_deflection_front_is_the_brute_force_front(small):
+    _, problem, front = small
+    designs = np.array(list(itertools.product(*map(range, problem.sizes))))
+    e = evaluate_designs(problem, designs)
+    expected = brute_force_front(zip(e.moving_mass_kg[e.feasible].tolist(), e.deflection_m[e.feasible].tolist(),
+                                     strict=True))
+    assert front.proven and len(expected) >= 3
+    assert list(zip(front.objective_1.tolist(), front.objective_2.tolist(), strict=True)) == expected
+    assert_no_dominated_point(front)
+    again = evaluate_designs(problem, np.array(front.designs))  # each point is its design's own figures
+    assert again.feasible.all()
+    np.testing.assert_array_equal(again.deflection_m, front.objective_2)
+
+
+def test_the_deflection_bound_never_exceeds_a_design_of_its_box(small):
+    _, problem, _ = small
+    rng = np.random.default_rng(3)
+    sizes = np.array(problem.sizes)
+    for _ in range(10):
+        a, b = (rng.integers(0, sizes) for _ in range(2))
+        lo, hi = np.minimum(a, b), np.maximum(a, b)
+        mass, deflection, infeasible = relaxed_bounds(problem, lo[None], hi[None])
+        box = np.array(list(itertools.product(*(range(x, y + 1) for x, y in zip(lo, hi, strict=True)))))
+        e = evaluate_designs(problem, box)
+        if infeasible[0]:
+            assert not e.feasible.any()
+        elif e.feasible.any():
+            assert deflection[0] <= e.deflection_m[e.feasible].min() * (1 + 1e-12)
+            assert mass[0] <= e.moving_mass_kg[e.feasible].min() * (1 + 1e-12)
+
+
+def test_the_mass_cycle_time_front_is_the_brute_force_front_over_designs_and_move_times(small):
+    """At 0.6 s no design is feasible (the gears' speed ratings: kinematic, whatever the masses), at 0.7 s
+    8 of 128: here the lightest design is also the fastest, a front of one point, as brute force says."""
+    structure, _, _ = small
+    timed = timed_problem(structure, small_space(structure), [0.7, 0.6], max_deflection_m=0.01)
+    points = []
+    for level, (problem, cycles) in enumerate(zip(timed.problems, timed.cycles_s, strict=True)):
+        designs = np.array(list(itertools.product(*map(range, problem.sizes))))
+        e = evaluate_designs(problem, designs)
+        for design, mass in zip(designs[e.feasible], e.moving_mass_kg[e.feasible], strict=True):
+            points.append((float(mass), cycles[tuple(int(i) for i in design[4:8])]))
+        assert level == 0 or min(cycles.values()) > min(timed.cycles_s[level - 1].values())  # slower levels
+    expected = brute_force_front(points)
+    front = cycle_front(timed)
+    assert front.proven and len(points) == 8 and timed.move_times_s == (0.6, 0.7)
+    assert list(zip(front.objective_1.tolist(), front.objective_2.tolist(), strict=True)) == expected
+    assert_no_dominated_point(front)
+    rows = front_rows(timed.problems[0], front, timed)
+    assert [r["move_time_s"] for r in rows] == [timed.move_times_s[d[-1]] for d in front.designs]
+
+
+def test_design_front_writes_one_row_per_front_point(small, tmp_path, capsys):
+    _, problem, front = small
+    space = tmp_path / "space.toml"
+    space.write_text(toml_text({"links": LINKS, "joints": JOINTS}))
+    out = tmp_path / "front.csv"
+    assert main(["design", "--space", str(space), "--max-deflection-mm", "10", "--front", str(out)]) == 0
+    assert "wrote the mass-deflection front to" in capsys.readouterr().out
+    rows = list(csv.DictReader(io.StringIO(out.read_text())))
+    assert len(rows) == len(front.designs) >= 3
+    assert [float(r["moving_mass_kg"]) for r in rows] == front.objective_1.tolist()
+    assert [float(r["tool_deflection_m"]) for r in rows] == front.objective_2.tolist()
+    assert {r["link2_length_m"] for r in rows} <= {"0.4", "0.45"} and rows[0]["joint4_placement"] in ("joint", "base")
+    assert front_csv(front_rows(problem, front)) == out.read_text()
+
+
+def test_the_bounded_search_is_proven_and_at_least_as_light_as_nsga2_on_a_reduced_paper_space():
+    structure = load_structure()
+    link = {"materials": ["aluminium_6061", "cfrp_quasi_isotropic"], "section": "box_tube", "outer_m": [0.04, 0.12],
+            "step_m": 0.08, "wall_m": [0.002, 0.008], "wall_step_m": 0.002, "sections": SECTIONS}
+    joints = [{"joint": j, "placements": ["joint", "base"]} | BELT for j in (3, 4)]
+    problem = design_problem(structure, space_from_dict({"links": [link] * 4, "joints": joints}, structure))
+    comparison = versus_nsga2(problem, population=20)
+    assert problem.space.count() > 50 * comparison.ours.boxes   # a space NSGA-II cannot just enumerate
+    assert comparison.ours.proven and comparison.ours.gap == 0
+    assert comparison.genetic.evaluations >= comparison.ours.boxes
+    assert comparison.genetic.objective >= comparison.ours.objective
+    found = evaluate_designs(problem, [comparison.ours.design])
+    assert found.feasible[0] and found.objective[0] == comparison.ours.objective
