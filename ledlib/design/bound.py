@@ -164,7 +164,7 @@ def _scenario(problem, geometry, lo, hi):
         d_lo, d_hi = raised, lowered
     carried = np.array([seat.on_link > 0 for seat in s.drives])
     arm_drive = np.minimum(np.where(can_joint, d_lo, np.inf), np.where(can_base, belt_kg, np.inf))
-    value = tubes[0].sum(1) + (arm_drive * carried).sum(1) + fixed.sum(1)
+    value = tubes[0].sum(1) + np.where(carried, arm_drive, 0.0).sum(1) + fixed.sum(1)  # inf x 0 would be NaN
     if problem.objective == "energy":
         value = energy
     K = problem.stiffness_Nm_per_rad
@@ -203,7 +203,7 @@ def _coupled_drives(problem, geometry, ol, oh, tubes_lo, tips_lo, fixed, allowed
     levels = np.unique(K[np.isfinite(K)])
     carried = np.array([seat.on_link > 0 for seat in s.drives])
     if len(levels) ** (n - 1) > 20_000:  # too many combinations: the drives' least masses alone
-        return (arm_drive * carried).sum(1)
+        return np.where(carried, arm_drive, 0.0).sum(1)
     mass = problem.pairs[0][0].mass_kg
     total = np.zeros((len(ol), 1))
     compliance = np.zeros((len(ol), 1))
@@ -218,7 +218,7 @@ def _coupled_drives(problem, geometry, ol, oh, tubes_lo, tips_lo, fixed, allowed
         total = (total[:, :, None] + options_m[:, None, :]).reshape(len(ol), -1)
         compliance = (compliance[:, :, None] + a[j - 1][:, None, None] * options_c[:, None, :]).reshape(len(ol), -1)
     ok = d0[:, None] + compliance <= problem.max_deflection_m
-    others = (arm_drive * carried)[:, [0]].sum(1)  # joint 1's drive (on the base in the paper's arm)
+    others = np.where(carried, arm_drive, 0.0)[:, [0]].sum(1)  # joint 1's drive (on the base in the paper's arm)
     return np.where(ok, total, np.inf).min(axis=1) + others
 
 
