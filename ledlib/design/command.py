@@ -31,9 +31,12 @@ The space is the robot file's [design] table, or --space FILE (default, when the
 has none: data/design/paper_arm_space.toml). --objective energy minimises the positive work
 the drives deliver per cycle instead of the moving mass (links, carried drives, belts, frozen
 bodies). --toml writes the design as a robot file that python -m ledlib size --robot reads back
-to the same drives and margins; --csv one row per link and joint with moving_mass_kg; --report
-one self-contained HTML file: every check and margin of the optimum, the search's counts, the
-sizing's tables of the re-sized design and the design drawn to scale.
+to the same drives and margins; --csv one row per link and joint with moving_mass_kg; --front
+the exact Pareto front of moving mass against the tool's deflection (within the limit), one row
+per front point: each link's and joint's choices, moving_mass_kg, tool_deflection_m; --report
+one self-contained HTML file (with the front when --front is given): every check and margin of
+the optimum, the search's counts, the sizing's tables of the re-sized design and the design
+drawn to scale.
 
 --trajectory CSV (repeatable; columns as python -m ledlib size takes them) designs against
 your own joint-space cycles instead of the paper's cases: they hold for every length. --task
@@ -83,6 +86,8 @@ def add_arguments(parser):
     parser.add_argument("--toml", default=None, metavar="PATH", help="write the design as a robot TOML file")
     parser.add_argument("--csv", default=None, metavar="PATH", help="write one row per link and joint ('-': stdout)")
     parser.add_argument("--report", default=None, metavar="PATH.html", help="write a self-contained HTML report")
+    parser.add_argument("--front", default=None, metavar="PATH",
+                        help="write the exact Pareto front of moving mass against the tool's deflection as CSV")
 
 
 def _number(option, value, low, high):
@@ -152,7 +157,8 @@ def run(args, figures=None):
     cycle_files = [("--trajectory", t) for t in args.trajectory or []] + [("--task", t) for t in [args.task] if t]
     inputs = [("--robot", args.robot), ("--workcell", args.workcell), ("--space", space_file or args.robot)] + [
         ("--catalog", f, "*.csv") for f in read] + cycle_files
-    check_output_targets([("--toml", args.toml), ("--csv", args.csv), ("--report", args.report)], inputs)
+    check_output_targets([("--toml", args.toml), ("--csv", args.csv), ("--report", args.report),
+                          ("--front", args.front)], inputs)
     from ..sizing.catalogs import load_catalogs
     from ..sizing.checks import Rules, pair_table
     from ..sizing.drive_limits import DriveRules
@@ -169,7 +175,8 @@ def run(args, figures=None):
     space = load_space(space_file, structure) if space_file else space_from_dict(doc["design"], structure,
                                                                                  str(robot_path))
     rules = Rules(drive=DriveRules(**({} if bandwidth is None else {"bandwidth_rad_s": bandwidth})))
-    notes = sys.stderr if any(map(is_standard_output, (args.csv, args.toml, args.report))) else sys.stdout
+    to_stdout = any(map(is_standard_output, (args.csv, args.toml, args.report, args.front)))
+    notes = sys.stderr if to_stdout else sys.stdout  # standard output: the output alone
     duty_cycles = _duty_cycles(args, structure)   # the files read (and refused) before the cluster and catalog
     with design_executor(args.workers, args.scheduler) as (executor, dashboard):  # bad values refused before the work
         if dashboard:
@@ -191,13 +198,17 @@ def run(args, figures=None):
     text, toml, rows = describe(problem, found, catalog, robot_path, resized)
     print(text, file=notes)
     outputs = [(o, p, v) for o, p, v in (("--toml", args.toml, toml), ("--csv", args.csv, rows)) if p is not None]
+    front = front_points(problem, args.front, notes)
+    outputs += [] if front is None else [("--front", args.front, front[1])]
     if args.report is not None:
         from .report import design_report
 
         shown = _report_inputs(args, problem, robot_path, catalog, space_file)
         outputs.append(("--report", args.report, design_report(problem, found, catalog, shown, figures,
+                                                                     front=None if front is None else front[0],
                                                                      resized=resized)))
-    done = {"--toml": "the design", "--csv": "its rows", "--report": "the report"}
+    done = {"--toml": "the design", "--csv": "its rows", "--report": "the report",
+            "--front": "the mass-deflection front"}
     for (option, _, _), where in zip(outputs, write_outputs(outputs), strict=True):
         print(f"wrote {done[option]} to {where}", file=notes)
     return 0
@@ -213,6 +224,20 @@ def _report_inputs(args, problem, robot_path, catalog, space_file):
         robot_path, list(names), None if files else args.workcell, catalog_folders(args), catalog,
         "per link (the design's)", problem.structure.payload_kg, problem.rules.torque_safety,
         [*files, *([space_file] if space_file else [])])
+
+
+def front_points(problem, path, notes):
+    """``(rows, csv)``: the exact mass-deflection front of ``problem`` (:mod:`.fronts`), one dict per point and
+    as CSV, its size printed to ``notes``; None without a path."""
+    if path is None:
+        return None
+    from .fronts import deflection_front, front_csv, front_rows
+
+    front = deflection_front(problem)
+    print(f"mass-deflection front: {len(front.designs)} designs, {'proven' if front.proven else 'not proven'} "
+          f"({front.evaluated:,} evaluated, {front.boxes:,} boxes)", file=notes)
+    rows = front_rows(problem, front)
+    return rows, front_csv(rows)
 
 
 def csv_text(rows):
