@@ -70,6 +70,8 @@ def test_a_space_with_no_feasible_design_is_one_line_and_status_3(tmp_path, caps
     (["--bandwidth-rad-s", "-3"], "--bandwidth-rad-s -3.0: must be a number above 0"),
     (["--space", "/no/such/space.toml"], "--space /no/such/space.toml: file not found"),
     (["--csv", "data/materials.csv"], r"is inside the project's data folder"),
+    (["--max-boxes", "0"], "--max-boxes: 0.0 must be a whole number from 1 to 1000000000"),
+    (["--max-boxes", "nan"], "--max-boxes: nan"),
 ])
 def test_bad_input_is_one_line_naming_it(argv, message, capsys):
     assert main(["design", *argv]) == 2
@@ -87,3 +89,19 @@ def test_a_robot_without_a_sizing_table_is_refused(tmp_path):
     add_arguments(parser)
     with pytest.raises(LedlibError):
         run(parser.parse_args(["--robot", str(tmp_path / "arm.toml")]))
+
+
+def test_a_search_stopped_by_max_boxes_ends_and_claims_nothing(capsys):
+    # the energy objective on the paper arm's full space: its bound prunes little and best-first meets no
+    # single design early, so uncapped it ran for many minutes; capped it ends and proves nothing
+    assert main(["design", "--objective", "energy", "--max-boxes", "40"]) == 3
+    out = capsys.readouterr().out.strip()
+    assert out.endswith("within --max-boxes 40 (not proven infeasible: a larger --max-boxes searches on)"), out
+
+
+def test_a_space_proven_infeasible_within_the_cap_is_still_called_so(tmp_path, capsys):
+    (tmp_path / "space.toml").write_text(SPACE)   # 0.01 mm: the root box alone is infeasible for sure
+    assert main(["design", "--space", str(tmp_path / "space.toml"), "--max-deflection-mm", "0.01",
+                 "--max-boxes", "1"]) == 3
+    out = capsys.readouterr().out.strip()
+    assert "every one of its 8 designs fails a check (searched 1 boxes)" in out and "\n" not in out, out

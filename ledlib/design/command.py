@@ -14,8 +14,12 @@ import sys
 from ..errors import LedlibError
 from ..sizing.command import DEFAULT_CATALOG, DEFAULT_ROBOT, DEFAULT_WORKCELL, EXIT_INFEASIBLE, catalog_folders
 from ..streams import is_standard_output
+from ..validate import whole_number
 
 DEFAULT_SPACE = "data/design/paper_arm_space.toml"
+#: Boxes a search bounds at most by default (``--max-boxes``): a search that has not proven its result by
+#: then stops and says its gap (the energy objective's bound prunes far less than the mass objective's).
+MAX_BOXES = 20_000
 
 HELP = """\
 Find the lightest arm of a design space and prove it: per link its material, section and
@@ -83,6 +87,9 @@ def add_arguments(parser):
                         help="bound the search on a local Dask cluster of N worker processes")
     parser.add_argument("--scheduler", default=None, metavar="ADDRESS",
                         help="bound the search on the running Dask cluster at ADDRESS (tcp://host:port)")
+    parser.add_argument("--max-boxes", type=float, default=MAX_BOXES, metavar="N",
+                        help=f"stop a search after bounding N boxes and say its gap (default {MAX_BOXES:,}: the paper "
+                        f"arm's mass optimum needs about 2,100, a few seconds; one box takes about 7 ms)")
     parser.add_argument("--toml", default=None, metavar="PATH", help="write the design as a robot TOML file")
     parser.add_argument("--csv", default=None, metavar="PATH", help="write one row per link and joint ('-': stdout)")
     parser.add_argument("--report", default=None, metavar="PATH.html", help="write a self-contained HTML report")
@@ -139,6 +146,7 @@ def run(args, figures=None):
 
     deflection = _number("--max-deflection-mm", args.max_deflection_mm, 0.0, 1000.0)
     bandwidth = _number("--bandwidth-rad-s", args.bandwidth_rad_s, 0.0, 1e5)
+    max_boxes = whole_number(args.max_boxes, "--max-boxes", 1, 10**9)
     check_task_options(argparse.Namespace(**vars(args), move_time=None, material=None), False)
     check_input_file("--robot", args.robot, "TOML")
     check_input_file("--workcell", args.workcell, "TOML")
@@ -189,16 +197,17 @@ def run(args, figures=None):
             raise LedlibError(f"--{'task' if args.task else 'trajectory'}: on no length of the space: "
                               f"{next(iter(problem.geometry.values())).why}")
         with search_progress(space.count()) as progress:
-            found = solve(problem, executor, progress=progress)
+            found = solve(problem, executor, max_boxes=max_boxes, progress=progress)
     if found.design is None:
         print(f"no feasible design in {space.source}: every one of its {space.count():,} designs fails a check "
-              f"(searched {found.boxes:,} boxes)", file=notes)
+              f"(searched {found.boxes:,} boxes)" if found.proven else f"no feasible design found in {space.source} "
+              f"within --max-boxes {max_boxes:,} (not proven infeasible: a larger --max-boxes searches on)", file=notes)
         return EXIT_INFEASIBLE
     resized = resize(problem, found, catalog)
     text, toml, rows = describe(problem, found, catalog, robot_path, resized)
     print(text, file=notes)
     outputs = [(o, p, v) for o, p, v in (("--toml", args.toml, toml), ("--csv", args.csv, rows)) if p is not None]
-    front = front_points(problem, args.front, notes)
+    front = front_points(problem, args.front, notes, max_boxes)
     outputs += [] if front is None else [("--front", args.front, front[1])]
     if args.report is not None:
         from .report import design_report
@@ -226,16 +235,17 @@ def _report_inputs(args, problem, robot_path, catalog, space_file):
         [*files, *([space_file] if space_file else [])])
 
 
-def front_points(problem, path, notes):
+def front_points(problem, path, notes, max_boxes=MAX_BOXES):
     """``(rows, csv)``: the exact mass-deflection front of ``problem`` (:mod:`.fronts`), one dict per point and
     as CSV, its size printed to ``notes``; None without a path."""
     if path is None:
         return None
     from .fronts import deflection_front, front_csv, front_rows
 
-    front = deflection_front(problem)
-    print(f"mass-deflection front: {len(front.designs)} designs, {'proven' if front.proven else 'not proven'} "
-          f"({front.evaluated:,} evaluated, {front.boxes:,} boxes)", file=notes)
+    front = deflection_front(problem, max_boxes=max_boxes)
+    print(f"mass-deflection front: {len(front.designs)} designs, " + ("proven" if front.proven else
+          f"NOT proven: stopped at --max-boxes {max_boxes:,}, points may be missing or dominated") +
+          f" ({front.evaluated:,} evaluated, {front.boxes:,} boxes)", file=notes)
     rows = front_rows(problem, front)
     return rows, front_csv(rows)
 
