@@ -65,3 +65,12 @@ def test_the_panel_solves_on_its_button_only(space):
     assert answer.value.startswith("press solve")    # a slider alone does not re-solve
     button.click()
     assert answer.value.startswith("moving mass") and "proven" in answer.value
+
+
+def test_a_solve_stopped_by_the_panels_cap_says_it_proved_nothing(space, monkeypatch):
+    import ledlib.ui.design_panels as panels
+
+    monkeypatch.setattr(panels, "PANEL_MAX_BOXES", 1)   # one box: the root, no single design met
+    response = design_response(0.0, 4.0, 20.0, space_file=space)
+    assert not response.optimum.proven and response.optimum.design is None
+    assert response.text.startswith("no feasible design found within 1 boxes (not proven infeasible;"), response.text

@@ -70,6 +70,10 @@ def design_problem_for(payload_kg, max_deflection_mm, bandwidth_rad_s, robot_fil
                           f"(above 0, at most 1000), bandwidth {bandwidth:g} rad/s (above 0, at most 1e5)")
     return _problem(robot_file, space_file, payload, deflection / 1000, bandwidth, _stamps(robot_file, space_file))
 
+#: Boxes a panel's solve bounds at most (about 7 ms each: a student waits half a minute at worst, then reads
+#: "not proven"); the small space's optimum needs about 900.
+PANEL_MAX_BOXES = 5_000
+
 
 def design_response(payload_kg=0.0, max_deflection_mm=3.0, bandwidth_rad_s=20.0, robot_file=DEFAULT_ROBOT,
                     space_file=DEFAULT_SPACE):
@@ -90,10 +94,13 @@ def design_response(payload_kg=0.0, max_deflection_mm=3.0, bandwidth_rad_s=20.0,
     from ..design.solve import solve
 
     problem = design_problem_for(payload_kg, max_deflection_mm, bandwidth_rad_s, robot_file, space_file)
-    found = solve(problem)
+    found = solve(problem, max_boxes=PANEL_MAX_BOXES)
     if found.design is None:
-        return DesignResponse(found, float("inf"), float("nan"), f"no feasible design in {problem.space.source} "
-                              f"at payload {payload_kg:g} kg, {max_deflection_mm:g} mm, {bandwidth_rad_s:g} rad/s")
+        return DesignResponse(found, float("inf"), float("nan"), (
+            "no feasible design in" if found.proven else f"no feasible design found within {PANEL_MAX_BOXES:,} "
+            f"boxes (not proven infeasible; python -m ledlib design --max-boxes searches on) in")
+            + f" {problem.space.source} at payload {payload_kg:g} kg, {max_deflection_mm:g} mm, "
+            f"{bandwidth_rad_s:g} rad/s")
     e = evaluate_designs(problem, [found.design])
     options = [t.options[k] for t, k in zip(problem.tables, found.design[:problem.n], strict=True)]
     links = "; ".join(f"link {i + 1} {o.material} {o.section.describe()}" for i, o in enumerate(options))
