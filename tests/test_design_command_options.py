@@ -9,26 +9,10 @@ import re
 
 import numpy as np
 import pytest
+from test_design_command import SPACE  # the small space with a belt: 8 designs
 
 from ledlib.cli import main
 
-SPACE = """[design]
-[[design.links]]
-sections = ["SHS 40x40x2 EN 10219"]
-[[design.links]]
-sections = ["SHS 40x40x2 EN 10219", "SHS 60x60x3 EN 10219"]
-[[design.links]]
-sections = ["SHS 40x40x2 EN 10219"]
-[[design.links]]
-sections = ["SHS 40x40x2 EN 10219", "SHS 50x50x2 EN 10219"]
-[[design.joints]]
-joint = 4
-placements = ["joint", "base"]
-belt_efficiency = 0.95
-belt_mass_kg = 0.3
-belt_inertia_kgm2 = 1e-4
-belt_stiffness_Nm_per_rad = 2.0e4
-"""
 TASK = """name = "a reach"
 space = "cartesian"
 seed_q = [0.3, 0.4, 0.5, -0.6]
