@@ -8,11 +8,17 @@ in one line and exits with status 3, as ``size`` does for a joint without a pair
 
 import argparse
 import io
-import math
 import sys
 
 from ..errors import LedlibError
-from ..sizing.command import DEFAULT_CATALOG, DEFAULT_ROBOT, DEFAULT_WORKCELL, EXIT_INFEASIBLE, catalog_folders
+from ..sizing.command import (
+    DEFAULT_CATALOG,
+    DEFAULT_ROBOT,
+    DEFAULT_WORKCELL,
+    EXIT_INFEASIBLE,
+    catalog_folders,
+    option_number,
+)
 from ..streams import is_standard_output
 from ..validate import whole_number
 
@@ -97,14 +103,6 @@ def add_arguments(parser):
                         help="write the exact Pareto front of moving mass against the tool's deflection as CSV")
 
 
-def _number(option, value, low, high):
-    if value is None:
-        return None
-    if not (isinstance(value, float | int) and math.isfinite(value) and low < value <= high):
-        raise LedlibError(f"{option} {value}: must be a number above {low:g} and at most {high:g}")
-    return float(value)
-
-
 def _duty_cycles(args, structure):
     """``duty_cycles(robot)`` of ``--task`` / ``--trajectory`` for :func:`~ledlib.design.problem.design_problem`,
     or None (the paper's cases): the files read here, once; joint-space cycles built once (their errors
@@ -144,8 +142,8 @@ def run(args, figures=None):
     from ..sizing.command import _check_folder, _subfolders
     from ..sizing.task_sizing import check_task_options
 
-    deflection = _number("--max-deflection-mm", args.max_deflection_mm, 0.0, 1000.0)
-    bandwidth = _number("--bandwidth-rad-s", args.bandwidth_rad_s, 0.0, 1e5)
+    deflection = option_number("--max-deflection-mm", args.max_deflection_mm, 0.0, 1000.0, above=True)
+    bandwidth = option_number("--bandwidth-rad-s", args.bandwidth_rad_s, 0.0, 1e5, above=True)
     max_boxes = whole_number(args.max_boxes, "--max-boxes", 1, 10**9)
     check_task_options(argparse.Namespace(**vars(args), move_time=None, material=None), False)
     check_input_file("--robot", args.robot, "TOML")

@@ -138,11 +138,22 @@ def _check_folder(option, value):
         raise LedlibError(f"{option} {value}: is not a folder of catalog CSV files")
 
 
-def _number(option, value, low, high=math.inf):
+def option_number(option, value, low, high=math.inf, above=False):
+    """A numeric option's value as a float (None stays None): finite, in ``[low, high]`` (``(low, high]``
+    with ``above``), else a one-line :class:`LedlibError` naming the option.
+
+    >>> option_number("--payload", 2, 0.0, 50.0), option_number("--x", None, 0.0)
+    (2.0, None)
+    >>> option_number("--max-deflection-mm", 0.0, 0.0, 1000.0, above=True)
+    Traceback (most recent call last):
+    ledlib.errors.LedlibError: --max-deflection-mm 0.0: must be a number above 0 and at most 1000
+    """
     if value is None:
         return None
-    if not (isinstance(value, float | int) and math.isfinite(value) and low <= value <= high):
-        raise LedlibError(f"{option} {value}: must be a number from {low:g} to {high:g}")
+    inside = (low < value if above else low <= value) if isinstance(value, float | int) else False
+    if not (inside and math.isfinite(value) and value <= high):
+        raise LedlibError(f"{option} {value}: must be a number " + (f"above {low:g} and at most {high:g}" if above
+                                                                     else f"from {low:g} to {high:g}"))
     return float(value)
 
 
@@ -181,9 +192,9 @@ def run(args, figures=None):
     from ..outputs import check_output_targets, write_outputs
     from .structure import MAX_PAYLOAD_KG
 
-    payload = _number("--payload", args.payload, 0.0, MAX_PAYLOAD_KG)
-    safety = _number("--safety", args.safety, 1.0, 100.0)
-    supply = _number("--supply-voltage", getattr(args, "supply_voltage", None), 1e-3, 1e5)
+    payload = option_number("--payload", args.payload, 0.0, MAX_PAYLOAD_KG)
+    safety = option_number("--safety", args.safety, 1.0, 100.0)
+    supply = option_number("--supply-voltage", getattr(args, "supply_voltage", None), 1e-3, 1e5)
     move_time = args.move_time  # the cases check it and name the real limit (too fast to sample, memory)
     from .task_sizing import check_task_options
 
