@@ -2,6 +2,7 @@
 
 import csv
 import io
+import re
 
 import pytest
 
@@ -92,11 +93,15 @@ def test_a_robot_without_a_sizing_table_is_refused(tmp_path):
 
 
 def test_a_search_stopped_by_max_boxes_ends_and_claims_nothing(capsys):
-    # the energy objective on the paper arm's full space: its bound prunes little and best-first meets no
-    # single design early, so uncapped it ran for many minutes; capped it ends and proves nothing
-    assert main(["design", "--objective", "energy", "--max-boxes", "40"]) == 3
+    # the energy objective on the paper arm's full space needs about 2,000 boxes to prove its optimum:
+    # stopped at the root box it has no design, stopped at 40 its dive's design and the gap left
+    assert main(["design", "--objective", "energy", "--max-boxes", "1"]) == 3
     out = capsys.readouterr().out.strip()
-    assert out.endswith("within --max-boxes 40 (not proven infeasible: a larger --max-boxes searches on)"), out
+    assert out.endswith("within --max-boxes 1 (not proven infeasible: a larger --max-boxes searches on)"), out
+    assert main(["design", "--objective", "energy", "--max-boxes", "40"]) == 0
+    first = capsys.readouterr().out.splitlines()[0]
+    gap = float(re.search(r"not proven \(gap ([0-9.e+-]+)\)", first).group(1))
+    assert gap > 1e-9 * 15, first  # J: more than the tolerance of a proof
 
 
 def test_a_space_proven_infeasible_within_the_cap_is_still_called_so(tmp_path, capsys):

@@ -67,6 +67,18 @@ def test_the_bound_never_exceeds_any_design_of_a_box(small):
         np.testing.assert_array_equal(single[0], exact.objective[:5])
 
 
+def test_the_energy_relaxation_of_a_single_design_is_its_energy(small):
+    # every sample's least work is exact in the masses, so on one design the bound loses nothing
+    # (a bound over blocks of samples lost 0.4 % where the power changes sign, and proved nothing)
+    if small.objective != "energy":
+        pytest.skip("the energy objective's bound")
+    designs = np.random.default_rng(3).integers(0, small.sizes, (64, len(small.sizes)))
+    exact = evaluate_designs(small, designs)
+    low, _ = relaxed_bound(small, designs, designs)
+    assert exact.feasible.sum() > 10
+    np.testing.assert_allclose(low[exact.feasible], exact.objective[exact.feasible], rtol=1e-12)
+
+
 def test_branch_and_bound_finds_the_brute_force_optimum(small):
     designs = np.array(list(itertools.product(*(range(k) for k in small.sizes))))
     exact = evaluate_designs(small, designs)

@@ -36,11 +36,13 @@ class ArmLike:
         return tuple(int(i) for i in designs[best]), float(value[best])
 
 
+@pytest.mark.parametrize("dives", [0, 1, 32])
 @pytest.mark.parametrize("seed", range(12))
-def test_the_proven_optimum_is_the_brute_force_optimum(seed):
+def test_the_proven_optimum_is_the_brute_force_optimum(seed, dives):
     problem = ArmLike(seed)
     design, value = problem.brute_force()
-    result = branch_and_bound([problem.k] * problem.V, problem.bound, batch=8, chunk=4)
+    result = branch_and_bound([problem.k] * problem.V, problem.bound, batch=8, chunk=4, dives=dives)
+    assert (result.dived > 0) == (dives > 0)
     assert result.proven and result.objective == value
     if design is not None:
         assert result.gap == 0.0
@@ -81,3 +83,29 @@ def test_a_search_stopped_early_reports_its_gap():
 def test_sizes_are_checked():
     with pytest.raises(LedlibError, match="at least one choice"):
         branch_and_bound([3, 0], lambda lo, hi: (lo.sum(axis=1), lo[:, 0] < 0))
+
+
+def test_a_flat_objective_is_proven_within_its_tolerance_not_enumerated():
+    # the first variable alone sets the objective (as a section that does no work sets no energy), and
+    # the bound of a box is rounded below it by 1e-13 per choice left, as interval sums are: ties everywhere
+    def bound(lo, hi):
+        return lo[:, 0] + 1.0 - 1e-13 * (hi - lo).sum(axis=1), hi[:, 0] < 2
+
+    sizes = [6] * 6
+    proven = branch_and_bound(sizes, bound, batch=8)
+    assert proven.proven and proven.objective == 3.0 and proven.design[0] == 2
+    assert 0 < proven.gap <= 1e-9 * 3.0
+    exact = branch_and_bound(sizes, bound, batch=8, rtol=0.0, max_boxes=2_000)
+    assert not exact.proven and exact.gap > 0   # without the tolerance it enumerates the 6**5 ties
+    assert exact.boxes > 10 * proven.boxes
+
+
+def test_the_variables_named_first_are_split_first():
+    # the bound of a box holding both choices of variable 0 is 10 too low; split first, it is met at once
+    def bound(lo, hi):
+        return 1.0 * lo[:, 1] + 5.0 * lo[:, 0] - 10.0 * (hi[:, 0] > lo[:, 0]), np.zeros(len(lo), bool)
+
+    late = branch_and_bound([2, 64], bound, batch=1, dives=0)
+    early = branch_and_bound([2, 64], bound, batch=1, dives=0, first=[0])
+    assert late.objective == early.objective == 0.0 and late.proven and early.proven
+    assert early.boxes < late.boxes

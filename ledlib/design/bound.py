@@ -13,6 +13,9 @@ the box:
   least its value at the least masses. The transmitted torque and the motor torque are increasing
   in τ at every sample, so the gear's peak and cube-mean torque and the motor's peak and RMS are at
   least those of the least torque;
+* the energy is at least the sum of each sample's least positive work over the box (exact in θ,
+  :mod:`ledlib.design.blocks`), divided by the belt's efficiency only where the box holds the base
+  placement alone;
 * the checks that grow with the load (:func:`ledlib.sizing.selection` runs them before the time
   series: gear torques, life, inertia ratio, natural frequency) and the motor's peak, RMS and
   current-limit torques then rule out pairs: the lightest pair left bounds the drive's mass from
@@ -148,9 +151,11 @@ def _scenario(problem, geometry, lo, hi):
             intervals.append((t_lo, t_hi))
             d_low, d_high = _interval(blocks.inertia, theta_lo, theta_hi)
             D_range.append((d_low + (only_base * belt_J)[:, None, :], d_high + (can_base * belt_J)[:, None, :]))
-            power = np.min([t * q for t in (t_lo, t_hi) for q in blocks.qd], axis=0)
-            eta = np.where(only_base, belt_eta, 1.0)[:, None, :]
-            energy += np.einsum("rbj,b->r", np.maximum(power, 0.0) / eta, blocks.w)
+            if problem.objective == "energy":  # each sample's least work over the box (R, N, n)
+                work = _interval((blocks.work, blocks.work), theta_lo, theta_hi)[0]
+                belt = belt_J * blocks.inertia_work
+                work += np.where(only_base[:, None, :], belt, np.where(can_base[:, None, :], np.minimum(belt, 0), 0))
+                energy += (np.maximum(work, 0.0) / np.where(only_base, belt_eta, 1.0)[:, None, :]).sum(axis=(1, 2))
         new, cap = np.full((R, n), np.inf), np.full((R, n), np.inf)
         for j in range(n):
             for pattern in ((True, False), (False, True), (True, True)):

@@ -24,7 +24,7 @@ from ..validate import whole_number
 
 DEFAULT_SPACE = "data/design/paper_arm_space.toml"
 #: Boxes a search bounds at most by default (``--max-boxes``): a search that has not proven its result by
-#: then stops and says its gap (the energy objective's bound prunes far less than the mass objective's).
+#: then stops and says its gap.
 MAX_BOXES = 20_000
 
 HELP = """\
@@ -35,7 +35,7 @@ paper's two cases, and the structural checks (stress, wall buckling, the tool's 
 deflection against --max-deflection-mm, the lowest natural frequency against 3 x the control
 bandwidth, reach). A branch and bound over the space with a rigorous lower bound proves the
 optimum: it prints the design, every check's margin, the designs in the space, evaluated and
-pruned, and the gap (0: proven).
+pruned, and the gap (proven: at most 1e-9 of the objective, the ties of a flat objective).
 
 The space is the robot file's [design] table, or --space FILE (default, when the robot file
 has none: data/design/paper_arm_space.toml). --objective energy minimises the positive work

@@ -63,7 +63,7 @@ def design_tables(problem, found, evaluation, structure, sized, placements):
     """
     e, options = evaluation, problem.split([found.design])[0][0]
     search = pd.DataFrame([{"designs": found.total, "evaluated": found.evaluated, "pruned": found.pruned,
-                            "boxes": found.boxes, "gap": found.gap, "proven": found.proven,
+                            "boxes": found.boxes, "boxes_diving": found.dived, "gap": found.gap, "proven": found.proven,
                             "time_s": round(found.seconds, 2), "objective": problem.objective,
                             "objective_value": found.objective, "moving_mass_kg": float(e.moving_mass_kg[0])}])
     links = pd.DataFrame([{"link": i + 1, "material": problem.tables[i].options[k].material,
@@ -125,8 +125,9 @@ def design_report(problem, found, catalog, inputs, figures=None, front=None, res
     front = None if front is None else [dict(p) for p in front]
     drawn = [] if figures is None else figures(drawing, front)
     esc = html.escape
-    part = ["<h2>The design</h2><p class=\"note\">The proven optimum of the space (gap 0) or, if not proven, the "
-            "gap to the lowest bound left; the drives below are those the sizing chose for it again.</p>",
+    part = ["<h2>The design</h2><p class=\"note\">The proven optimum of the space (its gap within 1e-9 of it: "
+            "ties) or, if not proven, the gap to the lowest bound left; the drives below are those the sizing chose "
+            "for it again.</p>",
             _table_html(tables["search"]), "<h3>Links</h3><p class=\"note\">Margins: von Mises stress (yield), "
             "shear and wall slenderness against their limits with the safety factor; empty: unknown.</p>",
             _table_html(tables["links"]), "<h3>Drives and their placement</h3>", _table_html(tables["joints"]),

@@ -13,9 +13,14 @@ lightest sections of a box bound its mass from below and load its drives least, 
 sections bear those least loads best — and it is the caller's (:mod:`ledlib.sizing`'s checks and
 :mod:`ledlib.design.structural`'s, never copies of them here).
 
-Best-first: the boxes of lowest bound are split (the widest variable in halves) and their
-children bounded in one batch; a child is pruned when it is infeasible or cannot beat the best
-design found. When no box left can beat it, that design is the proven optimum (gap 0). Batches
+Best-first: the boxes of lowest bound are split (the widest variable in halves, or the widest of
+the variables named ``first``) and their children bounded in one batch; a child is pruned when it
+is infeasible or cannot beat the best design found by more than ``rtol`` of it (a flat objective
+has ties: a section that does no work changes no energy, and a bound equal to the optimum may be
+rounded below it). Every ``dives`` rounds the lowest box is **dived**: its half of lower bound
+followed down to one design, an incumbent that prunes early (a tight bound finds the optimum so,
+then only proves it). When no box left can beat the incumbent, it is the proven optimum: its gap
+(the objective minus the least bound of the boxes pruned within ``rtol``) at most ``rtol`` of it. Batches
 go through an ``executor`` passed in (``concurrent.futures``, or a Dask cluster's from
 :func:`ledlib.design.cluster.design_executor`): its ``map`` runs ``bound`` on chunks; the result
 does not depend on it.
@@ -34,9 +39,10 @@ from ..errors import LedlibError
 class SearchResult:
     """The best design (indices, V) and its objective, or None / inf; how the search ended.
 
-    ``gap`` is the objective minus the lowest bound of what was left unexplored (0: proven;
-    inf: nothing feasible found yet). ``evaluated`` counts single designs bounded (their exact
-    objective), ``boxes`` every box bounded, ``pruned`` the designs inside pruned boxes.
+    ``gap`` is the objective minus the lowest bound of what was left unexplored or pruned within
+    the tolerance (inf: nothing feasible found yet). ``evaluated`` counts single designs bounded (their
+    exact objective) by the search, ``boxes`` every box it bounded, ``pruned`` the designs inside pruned
+    boxes (they and the evaluated add up to ``total``); ``dived`` the boxes bounded by dives.
     """
 
     design: tuple
@@ -47,6 +53,7 @@ class SearchResult:
     pruned: int
     total: int
     proven: bool
+    dived: int = 0
 
 
 def _size(lo, hi):
@@ -67,13 +74,19 @@ def checked_sizes(sizes):
     return sizes
 
 
-def split_box(lo, hi):
-    """The two halves of a box (its widest variable cut in two), as ((lo, hi), (lo, hi)).
+def split_box(lo, hi, first=()):
+    """The two halves of a box, as ((lo, hi), (lo, hi)): its widest variable cut in two, or the widest
+    of the variables ``first`` (indices) that still have a choice.
 
     >>> split_box(np.array([0, 0]), np.array([1, 4]))
     ((array([0, 0]), array([1, 2])), (array([0, 3]), array([1, 4])))
+    >>> split_box(np.array([0, 0]), np.array([1, 4]), first=[0])[0]
+    (array([0, 0]), array([0, 4]))
     """
-    v = int(np.argmax(hi - lo))
+    width = hi - lo
+    if len(first) and width[list(first)].any():
+        width = np.where(np.isin(np.arange(len(lo)), first), width, -1)
+    v = int(np.argmax(width))
     middle = (lo[v] + hi[v]) // 2
     halves = []
     for a, b in ((lo[v], middle), (middle + 1, hi[v])):
@@ -100,7 +113,30 @@ def bound_boxes(bound, lo, hi, executor=None, chunk=64):
     return (*(low.astype(float) for low in lows), infeasible.astype(bool))
 
 
-def branch_and_bound(sizes, bound, executor=None, batch=256, chunk=64, max_boxes=10_000_000, progress=None):
+def dive(bound, lo, hi, chunk=64, first=()):
+    """A design of box lo..hi found by following the half of lower bound down to one design:
+    ``(design, objective, boxes bounded)``, design None when both halves of a step are infeasible.
+
+    >>> dive(lambda lo, hi: (lo.sum(axis=1), hi.sum(axis=1) < 3), np.array([0, 0]), np.array([3, 3]))
+    ((0, 3), 3.0, 8)
+    >>> dive(lambda lo, hi: (lo.sum(axis=1), hi.sum(axis=1) < 9), np.array([0, 0]), np.array([3, 3]))
+    (None, inf, 2)
+    """
+    steps = 0
+    while not np.array_equal(lo, hi):
+        halves = split_box(lo, hi, first)
+        low, infeasible = bound_boxes(bound, np.array([h[0] for h in halves]), np.array([h[1] for h in halves]),
+                                      None, chunk)
+        steps += 2
+        if infeasible.all():
+            return None, math.inf, steps
+        k = int(np.argmin(np.where(infeasible, np.inf, low)))
+        lo, hi = halves[k]
+    return tuple(int(i) for i in lo), float(low[k]), steps
+
+
+def branch_and_bound(sizes, bound, executor=None, batch=256, chunk=64, max_boxes=10_000_000, progress=None,
+                     dives=32, rtol=1e-9, first=()):
     """The design of lowest objective among the feasible ones, proven by bounding.
 
     Parameters
@@ -121,6 +157,12 @@ def branch_and_bound(sizes, bound, executor=None, batch=256, chunk=64, max_boxes
         ``progress(settled, boxes)`` after every round: the designs settled so far (evaluated or
         pruned; ``total`` when the search ends proven) and the boxes bounded (a tqdm bar's
         update: :func:`ledlib.design.cluster.search_progress`).
+    dives : int
+        Dive from the lowest box every this many rounds (0: never).
+    rtol : float
+        A box whose bound is within ``rtol`` × |incumbent| below the incumbent is pruned.
+    first : sequence of int
+        Variables split before the others (those whose mixed choices loosen the bound most).
 
     Returns
     -------
@@ -133,13 +175,13 @@ def branch_and_bound(sizes, bound, executor=None, batch=256, chunk=64, max_boxes
     >>> def bound(lo, hi):
     ...     return lo[:, 0] + 2 * lo[:, 1], hi.sum(axis=1) < 3
     >>> r = branch_and_bound([4, 4], bound)
-    >>> r.design, r.objective, r.proven, r.gap, r.evaluated + r.pruned == r.total
-    ((3, 0), 3.0, True, 0.0, True)
+    >>> r.design, r.objective, r.proven, r.gap, r.evaluated + r.pruned == r.total, r.dived
+    ((3, 0), 3.0, True, 0.0, True, 8)
     """
     sizes = checked_sizes(sizes)
     total = math.prod(sizes)
     best, best_value = None, math.inf
-    evaluated = boxes = pruned = 0
+    evaluated = boxes = pruned = dived = 0
     lo0, hi0 = np.zeros((1, len(sizes)), dtype=int), np.array([sizes], dtype=int) - 1
     low, infeasible = bound_boxes(bound, lo0, hi0, executor, chunk)
     boxes += 1
@@ -150,11 +192,21 @@ def branch_and_bound(sizes, bound, executor=None, batch=256, chunk=64, max_boxes
         best, best_value, evaluated = (0,) * len(sizes), float(low[0]), 1
     else:
         queue.append((float(low[0]), counter, lo0[0], hi0[0]))
-    while queue and queue[0][0] < best_value and boxes < max_boxes:
+    rounds = 0
+    cutoff = math.inf  # a box whose bound is at least this cannot beat the incumbent by more than rtol of it
+    tied = math.inf  # the least bound of a box pruned within that tolerance
+    while queue and queue[0][0] < cutoff and boxes < max_boxes:
+        if dives and rounds % dives == 0:
+            design, value, steps = dive(bound, queue[0][2], queue[0][3], chunk, first)
+            dived += steps
+            if value < best_value:
+                best, best_value, cutoff = design, value, value - rtol * abs(value)
+        rounds += 1
         popped = [heapq.heappop(queue) for _ in range(min(batch, len(queue)))]
-        keep = [p for p in popped if p[0] < best_value]
-        pruned += sum(_size(p[2], p[3]) for p in popped if p[0] >= best_value)
-        children = [half for _, _, lo, hi in keep for half in split_box(lo, hi)]
+        keep = [p for p in popped if p[0] < cutoff]
+        pruned += sum(_size(p[2], p[3]) for p in popped if p[0] >= cutoff)
+        tied = min([tied, *(p[0] for p in popped if p[0] >= cutoff)])
+        children = [half for _, _, lo, hi in keep for half in split_box(lo, hi, first)]
         if not children:
             break
         clo, chi = np.array([c[0] for c in children]), np.array([c[1] for c in children])
@@ -165,18 +217,21 @@ def branch_and_bound(sizes, bound, executor=None, batch=256, chunk=64, max_boxes
         for k in np.argsort(low, kind="stable"):  # designs first by value: the incumbent improves early
             if single[k] and not infeasible[k] and low[k] < best_value:
                 best, best_value = tuple(int(i) for i in clo[k]), float(low[k])
+                cutoff = best_value - rtol * abs(best_value)
         for k in range(len(clo)):
-            if infeasible[k] or low[k] >= best_value or single[k]:
+            if infeasible[k] or low[k] >= cutoff or single[k]:
                 pruned += _size(clo[k], chi[k]) if not single[k] else 0
+                tied = min(tied, low[k]) if not (single[k] or infeasible[k]) else tied
             else:
                 counter += 1
                 heapq.heappush(queue, (float(low[k]), counter, clo[k], chi[k]))
         if progress is not None:
             progress(evaluated + pruned, boxes)
-    open_bound = min((q[0] for q in queue if q[0] < best_value), default=math.inf)
+    open_bound = min((q[0] for q in queue if q[0] < cutoff), default=math.inf)
     proven = open_bound == math.inf
-    pruned += sum(_size(q[2], q[3]) for q in queue if q[0] >= best_value)  # left: they cannot beat it
+    tied = min([tied, *(q[0] for q in queue if q[0] >= cutoff)])
+    pruned += sum(_size(q[2], q[3]) for q in queue if q[0] >= cutoff)  # left: they cannot beat it
     if progress is not None:
         progress(evaluated + pruned, boxes)
-    gap = 0.0 if proven and best is not None else (best_value - open_bound if best is not None else math.inf)
-    return SearchResult(best, best_value, gap, evaluated, boxes, pruned, total, proven)
+    gap = max(0.0, best_value - min(open_bound, tied)) if best is not None else math.inf
+    return SearchResult(best, best_value, gap, evaluated, boxes, pruned, total, proven, dived)

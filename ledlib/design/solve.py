@@ -22,8 +22,8 @@ from .search import branch_and_bound
 @dataclass(frozen=True)
 class Optimum:
     """What :func:`solve` found: the design (3n indices, None if none is feasible), its objective,
-    the search's counts (``total`` designs, ``evaluated``, ``pruned``, ``boxes``), ``gap``, ``proven``
-    and the wall time, s."""
+    the search's counts (``total`` designs, ``evaluated``, ``pruned``, ``boxes``), ``gap``, ``proven``,
+    the wall time, s, and the boxes bounded by dives (``dived``)."""
 
     design: tuple
     objective: float
@@ -34,6 +34,7 @@ class Optimum:
     gap: float
     proven: bool
     seconds: float
+    dived: int = 0
 
 
 #: Boxes split per round: a small batch dives to single designs soon (the first incumbent prunes), a large one
@@ -54,10 +55,11 @@ def solve(problem, executor=None, max_boxes=10_000_000, batch=BATCH, progress=No
     ((0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0), 12.431, True, 1)
     """
     start = time.perf_counter()
+    first = range(problem.n, 3 * problem.n)  # lengths and placements: few choices, the bound's loosest mixes
     r = branch_and_bound(problem.sizes, functools.partial(box_bound, problem), executor=executor, batch=batch,
-                         max_boxes=max_boxes, progress=progress)
+                         max_boxes=max_boxes, progress=progress, first=first)
     return Optimum(r.design, r.objective, r.total, r.evaluated, r.pruned, r.boxes, r.gap, r.proven,
-                   time.perf_counter() - start)
+                   time.perf_counter() - start, r.dived)
 
 
 def resize(problem, found, catalog):
@@ -87,15 +89,16 @@ def describe(problem, found, catalog, robot_path, resized=None):
     e, structure, sized = resized or resize(problem, found, catalog)
     options, _, placements = problem.split(np.array([found.design]))
     lines = [f"the {'lightest' if problem.objective == 'mass' else 'least-energy'} design of {problem.space.source}: "
-             f"{'proven (gap 0)' if found.proven else f'not proven: gap {found.gap:.4g}'}; {found.total:,} designs, "
-             f"{found.evaluated:,} evaluated, {found.pruned:,} pruned, {found.boxes:,} boxes in {found.seconds:.1f} s",
+             f"{'proven' if found.proven else 'not proven'} (gap {found.gap:.3g}); {found.total:,} designs, "
+             f"{found.evaluated:,} evaluated, {found.pruned:,} pruned, {found.boxes:,} boxes (+{found.dived:,} diving) "
+             f"in {found.seconds:.1f} s",
              f"moving mass {e.moving_mass_kg[0]:.4f} kg (links, carried drives, belts, frozen bodies)"
              + (f"; energy per cycle {found.objective:.4g} J" if problem.objective == "energy" else ""), "", "links:"]
     rows = []
     tubes = structure.tube_masses_kg()
     for i in range(problem.n):
         o = problem.tables[i].options[options[0, i]]
-        margins = ", ".join(f"{k} {e.margins[k][0, i]:+.3g}" for k in STRUCTURAL[:3])
+        margins = ", ".join(f"{k} {margin_text(e.margins[k][0, i])}" for k in STRUCTURAL[:3])
         lines.append(f"  link {i + 1}: {o.material}, {o.section.describe()} ({o.label}), length "
                      f"{structure.lengths_m[i]:g} m, {tubes[i]:.4f} kg; margins {margins}")
         rows.append({"row": "link", "number": i + 1, "material": o.material, "section": o.section.describe(),
@@ -121,6 +124,16 @@ def describe(problem, found, catalog, robot_path, resized=None):
               "The [[links]] masses are the source file's lumped model; [sizing] is the design "
               "(python -m ledlib size reads it).")
     return "\n".join(lines), design_toml(robot_path, structure, header), csv_text(rows)
+
+
+def margin_text(margin):
+    """A margin as printed: unknown where NaN (no limit known: a CFRP wall's buckling), and no figure where
+    the load is next to nothing (a wrist's torsion: its margin is a ratio of rounding errors).
+
+    >>> margin_text(0.25), margin_text(float("nan")), margin_text(7e17)
+    ('+0.25', 'unknown', 'over +1e6 (next to no load)')
+    """
+    return "unknown" if np.isnan(margin) else "over +1e6 (next to no load)" if margin > 1e6 else f"{margin:+.3g}"
 
 
 def binding(evaluation, sized):
