@@ -76,7 +76,7 @@ def test_a_search_stopped_early_reports_its_gap():
     early = branch_and_bound([problem.k] * problem.V, problem.bound, batch=4, max_boxes=260)
     assert not early.proven and early.boxes >= 260 and early.design is not None
     assert early.gap > 0 and early.gap >= early.objective - full.objective >= 0.0
-    nothing_yet = branch_and_bound([problem.k] * problem.V, problem.bound, batch=4, max_boxes=60)
+    nothing_yet = branch_and_bound([problem.k] * problem.V, problem.bound, batch=4, max_boxes=60, dives=0)
     assert nothing_yet.design is None and nothing_yet.gap == np.inf and not nothing_yet.proven
 
 

@@ -40,3 +40,11 @@ def test_with_payload_evaluates_as_a_problem_built_with_that_payload():
     scratch = every_design(design_problem(replace(s, payload_kg=1.5), space))
     np.testing.assert_allclose(ours.objective, scratch.objective, rtol=1e-12)
     np.testing.assert_array_equal(ours.choice, scratch.choice)
+
+
+def test_a_payload_no_drive_can_carry_is_infeasible_not_an_error():
+    # joint 2 has no pair for 20 kg: its stiffness is unknown, so the arm's deflection and frequency are
+    # (NaN), and the design is infeasible; the eigenvalue solver once raised on the NaN compliance
+    s = load_structure()
+    e = evaluate_designs(with_payload(design_problem(s, space_from_dict({}, s)), 20.0), [[0] * 12])
+    assert not e.feasible[0] and e.choice[0, 1] == -1 and np.isnan(e.deflection_m[0])

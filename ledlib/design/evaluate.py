@@ -214,7 +214,9 @@ def arm_stiffness(problem, geometry, options, theta, tubes, stiffness):
     for b, mass in zip(s.bodies, theta[:, 2 * n:].T, strict=True):
         if b.link > 1:
             tips[:, b.link - 2] += mass  # lumped at its link's distal end: conservative
-    compliance = 1 / stiffness[:, 1:]
-    deflection = tool_deflection_m(L, EI, G_M_S2 * tubes[:, 1:], G_M_S2 * tips, compliance)
-    frequency = lowest_natural_frequency_rad_s(L, tubes[:, 1:], tips, lumped_compliance(L, EI, stiffness[:, 1:]))
+    known = np.isfinite(stiffness[:, 1:]).all(axis=1)  # else no pair (infeasible) or an unknown stiffness: NaN
+    deflection, frequency = np.full(len(tubes), np.nan), np.full(len(tubes), np.nan)
+    L, EI, tubes, tips, K = L[known], EI[known], tubes[known, 1:], tips[known], stiffness[known, 1:]
+    deflection[known] = tool_deflection_m(L, EI, G_M_S2 * tubes, G_M_S2 * tips, 1 / K)
+    frequency[known] = lowest_natural_frequency_rad_s(L, tubes, tips, lumped_compliance(L, EI, K))
     return deflection, frequency

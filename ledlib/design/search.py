@@ -113,26 +113,29 @@ def bound_boxes(bound, lo, hi, executor=None, chunk=64):
     return (*(low.astype(float) for low in lows), infeasible.astype(bool))
 
 
-def dive(bound, lo, hi, chunk=64, first=()):
-    """A design of box lo..hi found by following the half of lower bound down to one design:
-    ``(design, objective, boxes bounded)``, design None when both halves of a step are infeasible.
+def dive(bound, lo, hi, chunk=64, first=(), limit=1000):
+    """A design of box lo..hi found depth first, the half of lower bound first, back up where both
+    halves are infeasible: ``(design, objective, boxes bounded)``; design None when none is found
+    within ``limit`` boxes. The first single design met is returned (its bound is exact).
 
     >>> dive(lambda lo, hi: (lo.sum(axis=1), hi.sum(axis=1) < 3), np.array([0, 0]), np.array([3, 3]))
     ((0, 3), 3.0, 8)
     >>> dive(lambda lo, hi: (lo.sum(axis=1), hi.sum(axis=1) < 9), np.array([0, 0]), np.array([3, 3]))
     (None, inf, 2)
     """
-    steps = 0
-    while not np.array_equal(lo, hi):
+    steps, stack = 0, [(lo, hi, math.inf)]
+    while stack and steps < limit:
+        lo, hi, value = stack.pop()
+        if np.array_equal(lo, hi):  # put on the stack feasible: its bound is its objective
+            return tuple(int(i) for i in lo), value, steps
         halves = split_box(lo, hi, first)
         low, infeasible = bound_boxes(bound, np.array([h[0] for h in halves]), np.array([h[1] for h in halves]),
                                       None, chunk)
         steps += 2
-        if infeasible.all():
-            return None, math.inf, steps
-        k = int(np.argmin(np.where(infeasible, np.inf, low)))
-        lo, hi = halves[k]
-    return tuple(int(i) for i in lo), float(low[k]), steps
+        for k in np.argsort(low, kind="stable")[::-1]:  # the lower half on top
+            if not infeasible[k]:
+                stack.append((*halves[k], float(low[k])))
+    return None, math.inf, steps
 
 
 def branch_and_bound(sizes, bound, executor=None, batch=256, chunk=64, max_boxes=10_000_000, progress=None,
