@@ -302,3 +302,32 @@ def urdf_benchmark(samples=URDF_SAMPLES, repeat=3):
     dynamics = pd.DataFrame(rows)
     dynamics["ratio_to_reference"] = dynamics["us_per_sample"] / dynamics["us_per_sample"].iloc[0]
     return steps, dynamics[["method", "us_per_sample", "us_per_joint", "ratio_to_reference", "max_rel_diff"]]
+
+
+def print_workbook_benchmarks(samples, repeat):
+    """Print the other layers' benchmark tables (``python -m ledlib bench`` on the paper's arm): an imported
+    URDF beside pinocchio, the actuator sizing, the lightest-arm search beside NSGA-II, the control."""
+    from .control.bench import control_benchmark
+    from .design.bench import design_benchmark
+    from .sizing.bench import sizing_benchmark
+
+    steps, dynamics = urdf_benchmark(samples, repeat)
+    if steps is not None:
+        print(f"\nan imported URDF, example-robot-data's UR5 (6 joints): import and closed form, s; inverse "
+              f"dynamics of {min(samples, URDF_SAMPLES)} samples beside pinocchio's rnea on its model of the URDF")
+        print(steps.to_string(index=False, formatters={"seconds": "{:.3f}".format}))
+        print(dynamics.to_string(index=False, formatters={
+            "us_per_sample": "{:.3f}".format, "us_per_joint": "{:.3f}".format, "ratio_to_reference": "{:.3f}".format,
+            "max_rel_diff": "{:.1e}".format}))
+
+    print("\nactuator sizing: the whole selection on the defaults, and a 1000-variant design sweep")
+    print(sizing_benchmark().to_string(index=False, formatters={"seconds": "{:.3f}".format,
+                                                                "ms_per_variant": "{:.2f}".format}))
+    print("\nthe lightest arm: the paper arm's full design space built and solved, beside NSGA-II at as many "
+          f"evaluations\n{design_benchmark().to_string(index=False, float_format='{:.3f}'.format)}")
+    print("\nclosed-loop simulation (RK4, 5 ms steps): one run, batched numpy and compiled, and a 50-scenario "
+          "sweep of case I (10 speeds x 5 strategies) advanced as one batch; a run at x5 whose drives saturate, "
+          "its steps whole and with the kinks in parts")
+    print(control_benchmark().to_string(index=False, formatters={
+        "simulated_s": "{:.2f}".format, "wall_s": "{:.2f}".format, "simulated_s_per_wall_s": "{:.1f}".format,
+        "compile_s": "{:.2f}".format, "ratio_to_steps_whole": "{:.1f}".format}))

@@ -55,7 +55,9 @@ Time inverse dynamics of the paper's arm: microseconds per sample for ledlib's b
 Newton-Euler and Lagrange-Euler and its compiled closed form, beside pinocchio's rnea called
 sample by sample in the same process, with every figure also given as a ratio to the first
 row (compare ratios between machines, not seconds). A --samples count whose arrays would not
-fit in the available memory is refused before anything runs.
+fit in the available memory is refused before anything runs. For the paper's arm the other
+layers follow: an imported URDF beside pinocchio, the sizing, the lightest-arm search beside
+NSGA-II at as many evaluations, and the closed-loop simulation.
 """
 
 def _load(option, loader, value):
@@ -142,7 +144,7 @@ def add_bench_arguments(parser):
     parser.add_argument("--repeat", type=int, default=3, metavar="N",
                         help="best of this many calls, a positive whole number (default 3)")
     parser.add_argument("--robot", metavar="FILE", help="time this robot TOML or URDF instead of the paper's arm "
-                        "(the sizing and control rows are the paper's and are left out)")
+                        "(the URDF, sizing, design and control rows are the paper's and are left out)")
     parser.add_argument("--base", metavar="LINK", help="a URDF's link the chain starts at (default: the root)")
     parser.add_argument("--tip", metavar="LINK", help="a URDF's link the chain ends at (default: the only leaf)")
 
@@ -183,28 +185,9 @@ def run_bench(args):
         "us_per_sample": "{:.3f}".format, "ratio_to_reference": "{:.3f}".format, "max_rel_diff": "{:.1e}".format}))
     if robot is not None:
         return 0
-    from .bench import URDF_SAMPLES, urdf_benchmark
-    from .control.bench import control_benchmark
-    from .sizing.bench import sizing_benchmark
+    from .bench import print_workbook_benchmarks
 
-    steps, dynamics = urdf_benchmark(args.samples, args.repeat)
-    if steps is not None:
-        print(f"\nan imported URDF, example-robot-data's UR5 (6 joints): import and closed form, s; inverse "
-              f"dynamics of {min(args.samples, URDF_SAMPLES)} samples beside pinocchio's rnea on its model of the URDF")
-        print(steps.to_string(index=False, formatters={"seconds": "{:.3f}".format}))
-        print(dynamics.to_string(index=False, formatters={
-            "us_per_sample": "{:.3f}".format, "us_per_joint": "{:.3f}".format, "ratio_to_reference": "{:.3f}".format,
-            "max_rel_diff": "{:.1e}".format}))
-
-    print("\nactuator sizing: the whole selection on the defaults, and a 1000-variant design sweep")
-    print(sizing_benchmark().to_string(index=False, formatters={"seconds": "{:.3f}".format,
-                                                                "ms_per_variant": "{:.2f}".format}))
-    print("\nclosed-loop simulation (RK4, 5 ms steps): one run, batched numpy and compiled, and a 50-scenario "
-          "sweep of case I (10 speeds x 5 strategies) advanced as one batch; a run at x5 whose drives saturate, "
-          "its steps whole and with the kinks in parts")
-    print(control_benchmark().to_string(index=False, formatters={
-        "simulated_s": "{:.2f}".format, "wall_s": "{:.2f}".format, "simulated_s_per_wall_s": "{:.1f}".format,
-        "compile_s": "{:.2f}".format, "ratio_to_steps_whole": "{:.1f}".format}))
+    print_workbook_benchmarks(args.samples, args.repeat)
     return 0
 
 

@@ -32,6 +32,7 @@ def test_bench_command_prints_a_table(capsys):
     assert main(["bench", "--samples", "200", "--repeat", "1"]) == 0
     out = capsys.readouterr().out
     assert "ledlib newton-euler (batched)" in out and "ratio" in out
+    assert "design: proven optimum, energy" in out and "design: NSGA-II, mass" in out
 
 
 def test_bench_command_rejects_bad_counts(capsys):

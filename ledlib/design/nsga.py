@@ -157,7 +157,7 @@ def nsga2_front(sizes, bounds, evaluations, population=40, seed=0):
 @dataclass(frozen=True)
 class Comparison:
     """The bounded search's :class:`~ledlib.design.solve.Optimum` beside NSGA-II's :class:`GeneticResult`
-    at the same number of evaluations (every box the search bounded counts as one)."""
+    at the same number of evaluations (every box the search bounded, diving too, counts as one)."""
 
     ours: object
     genetic: GeneticResult
@@ -175,8 +175,8 @@ class Comparison:
 
 def versus_nsga2(problem, population=40, seed=0, executor=None):
     """Solve an arm's :class:`~ledlib.design.problem.DesignProblem` and run NSGA-II on it for as many
-    evaluations as the search bounded boxes (its exact evaluations are single-design boxes; a box's
-    bound costs about an evaluation), each NSGA-II evaluation the exact one
+    evaluations as the search bounded boxes, its dives' too (its exact evaluations are single-design
+    boxes; a box's bound costs about an evaluation), each NSGA-II evaluation the exact one
     (:func:`~ledlib.design.bound.box_bound` on a single design).
 
     Returns
@@ -191,12 +191,13 @@ def versus_nsga2(problem, population=40, seed=0, executor=None):
     >>> s = load_structure()
     >>> links = [{"sections": ["SHS 40x40x2 EN 10219", "SHS 50x50x2 EN 10219", "SHS 60x60x3 EN 10219"]}] * 4
     >>> c = versus_nsga2(design_problem(s, space_from_dict({"links": links}, s)), population=4)
-    >>> c.ours.proven, c.excess_kg >= 0, c.genetic.evaluations >= c.ours.boxes
+    >>> c.ours.proven, c.excess_kg >= 0, c.genetic.evaluations >= c.ours.boxes + c.ours.dived
     (True, True, True)
     """
     from .bound import box_bound
     from .solve import solve
 
     ours = solve(problem, executor)
-    genetic = nsga2_search(problem.sizes, functools.partial(box_bound, problem), ours.boxes, population, seed)
+    genetic = nsga2_search(problem.sizes, functools.partial(box_bound, problem), ours.boxes + ours.dived, population,
+                           seed)
     return Comparison(ours, genetic)
