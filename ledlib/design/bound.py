@@ -140,7 +140,7 @@ def _scenario(problem, geometry, lo, hi):
         tips_hi[:, -1] += s.payload_kg
         theta_lo = np.concatenate([tubes[0], tips_lo, fixed], axis=1)
         theta_hi = np.concatenate([tubes[1], tips_hi, fixed], axis=1)
-        intervals, D_range, energy = [], [], np.zeros(R)
+        intervals, D_range = [], []
         for blocks in geometry.blocks:
             t_lo, t_hi = _interval(blocks.torque, theta_lo, theta_hi)  # (R, nb, n)
             belt = [belt_J * q for q in blocks.qdd]  # I q̈ over the block, where the drive is on the base
@@ -151,11 +151,6 @@ def _scenario(problem, geometry, lo, hi):
             intervals.append((t_lo, t_hi))
             d_low, d_high = _interval(blocks.inertia, theta_lo, theta_hi)
             D_range.append((d_low + (only_base * belt_J)[:, None, :], d_high + (can_base * belt_J)[:, None, :]))
-            if problem.objective == "energy":  # each sample's least work over the box (R, N, n)
-                work = _interval((blocks.work, blocks.work), theta_lo, theta_hi)[0]
-                belt = belt_J * blocks.inertia_work
-                work += np.where(only_base[:, None, :], belt, np.where(can_base[:, None, :], np.minimum(belt, 0), 0))
-                energy += (np.maximum(work, 0.0) / np.where(only_base, belt_eta, 1.0)[:, None, :]).sum(axis=(1, 2))
         new, cap = np.full((R, n), np.inf), np.full((R, n), np.inf)
         for j in range(n):
             for pattern in ((True, False), (False, True), (True, True)):
@@ -170,8 +165,13 @@ def _scenario(problem, geometry, lo, hi):
     carried = np.array([seat.on_link > 0 for seat in s.drives])
     arm_drive = np.minimum(np.where(can_joint, d_lo, np.inf), np.where(can_base, belt_kg, np.inf))
     value = tubes[0].sum(1) + np.where(carried, arm_drive, 0.0).sum(1) + fixed.sum(1)  # inf x 0 would be NaN
-    if problem.objective == "energy":
-        value = energy
+    if problem.objective == "energy":  # each sample's least work over the box (R, N, n), at the last round's masses
+        value = np.zeros(R)
+        for blocks in geometry.blocks:
+            work = _interval((blocks.work, blocks.work), theta_lo, theta_hi)[0]
+            belt = belt_J * blocks.inertia_work
+            work += np.where(only_base[:, None, :], belt, np.where(can_base[:, None, :], np.minimum(belt, 0), 0))
+            value += (np.maximum(work, 0.0) / np.where(only_base, belt_eta, 1.0)[:, None, :]).sum(axis=(1, 2))
     K = problem.stiffness_Nm_per_rad
     stiff = np.where(allowed, K, -np.inf).max(axis=2)
     belt_c = np.array([0.0 if b is None else 1 / b.stiffness_Nm_per_rad for b in belts])

@@ -18,9 +18,10 @@ the variables named ``first``) and their children bounded in one batch; a child 
 is infeasible or cannot beat the best design found by more than ``rtol`` of it (a flat objective
 has ties: a section that does no work changes no energy, and a bound equal to the optimum may be
 rounded below it). Every ``dives`` rounds the lowest box is **dived**: its half of lower bound
-followed down to one design, an incumbent that prunes early (a tight bound finds the optimum so,
-then only proves it). When no box left can beat the incumbent, it is the proven optimum: its gap
-(the objective minus the least bound of the boxes pruned within ``rtol``) at most ``rtol`` of it. Batches
+followed down to one design (backing up past infeasible halves), an incumbent that prunes early
+(a tight bound finds the optimum so, then only proves it). When no box left can beat the
+incumbent, it is the proven optimum: its gap (the objective minus the least bound of the boxes
+pruned within ``rtol``) at most ``rtol`` of it. Batches
 go through an ``executor`` passed in (``concurrent.futures``, or a Dask cluster's from
 :func:`ledlib.design.cluster.design_executor`): its ``map`` runs ``bound`` on chunks; the result
 does not depend on it.
