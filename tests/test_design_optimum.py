@@ -23,6 +23,10 @@ SECTIONS = ["SHS 40x40x2 EN 10219", "SHS 60x60x3 EN 10219", "SHS 80x80x4 EN 1021
 @pytest.fixture(scope="module", params=["mass", "energy"])
 def small(request):
     """Steel sections or a CFRP tube per link, two upper-arm lengths, joint 4 at its joint or on the base."""
+    return _small_problem(request.param)
+
+
+def _small_problem(objective):
     structure = load_structure()
     cfrp = {"materials": ["cfrp_quasi_isotropic"], "section": "box_tube", "outer_m": [0.05, 0.05], "step_m": 0.01,
             "wall_m": [0.002, 0.002], "wall_step_m": 0.001}
@@ -32,7 +36,7 @@ def small(request):
     joints = [{"joint": 4, "placements": ["joint", "base"], "belt_efficiency": 0.95, "belt_mass_kg": 0.3,
                "belt_inertia_kgm2": 1e-4, "belt_stiffness_Nm_per_rad": 2e4}]
     space = space_from_dict({"links": links, "joints": joints}, structure)
-    return design_problem(structure, space, max_deflection_m=0.004, objective=request.param)
+    return design_problem(structure, space, max_deflection_m=0.004, objective=objective)
 
 
 def test_the_paper_arm_as_given_is_sized_as_the_sizing_sizes_it():
@@ -67,11 +71,10 @@ def test_the_bound_never_exceeds_any_design_of_a_box(small):
         np.testing.assert_array_equal(single[0], exact.objective[:5])
 
 
-def test_the_energy_relaxation_of_a_single_design_is_its_energy(small):
+def test_the_energy_relaxation_of_a_single_design_is_its_energy():
     # every sample's least work is exact in the masses, so on one design the bound loses nothing
     # (a bound over blocks of samples lost 0.4 % where the power changes sign, and proved nothing)
-    if small.objective != "energy":
-        pytest.skip("the energy objective's bound")
+    small = _small_problem("energy")
     designs = np.random.default_rng(3).integers(0, small.sizes, (64, len(small.sizes)))
     exact = evaluate_designs(small, designs)
     low, _ = relaxed_bound(small, designs, designs)
