@@ -65,6 +65,7 @@ def design_tables(problem, found, evaluation, structure, sized, placements):
     search = pd.DataFrame([{"designs": found.total, "evaluated": found.evaluated, "pruned": found.pruned,
                             "boxes": found.boxes, "boxes_diving": found.dived, "gap": found.gap, "proven": found.proven,
                             "time_s": round(found.seconds, 2), "objective": problem.objective,
+                            "objective_unit": "kg" if problem.objective == "mass" else "J per cycle",
                             "objective_value": found.objective, "moving_mass_kg": float(e.moving_mass_kg[0])}])
     links = pd.DataFrame([{"link": i + 1, "material": problem.tables[i].options[k].material,
                            "section": problem.tables[i].options[k].section.describe(),
