@@ -67,6 +67,14 @@ def test_the_panel_solves_on_its_button_only(space):
     assert answer.value.startswith("moving mass") and "proven" in answer.value
 
 
+def test_the_answer_is_escaped_html(tmp_path):
+    bad = tmp_path / "<b>space.toml"   # missing: its name comes back in the error, drawn as text
+    panel = design_panel(space_file=str(bad))
+    panel.children[1].click()
+    answer = panel.children[2].value
+    assert "&lt;b&gt;space.toml" in answer and "<b>" not in answer
+
+
 def test_a_solve_stopped_by_the_panels_cap_says_it_proved_nothing(space, monkeypatch):
     import ledlib.ui.design_panels as panels
 

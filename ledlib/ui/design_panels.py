@@ -2,12 +2,13 @@
 
 **compute** :func:`design_response` (pure: the design problem of a robot file and a space file,
 kept per version of the files (:func:`ledlib.files.file_stamp`) and per value, then
-:func:`ledlib.design.solve.solve`); **panel** :func:`design_panel`. A re-solve of the paper's full
-space takes tens of seconds (the problem's build about ten more), so the panel does not follow
-its sliders live: it solves when its "solve" button is pressed, and says so.
+:func:`ledlib.design.solve.solve`); **panel** :func:`design_panel`. A loaded re-solve of the small
+space takes up to half a minute (the problem's build a few seconds more), so the panel does not
+follow its sliders live: it solves when its "solve" button is pressed, and says so.
 """
 
 import functools
+import html
 from dataclasses import dataclass, replace
 
 import ipywidgets
@@ -118,15 +119,15 @@ def design_panel(space_file=DEFAULT_SPACE, robot_file=DEFAULT_ROBOT):
     """
     controls = [slider("payload", 0.0, 0.0, 5.0, 0.25, "kg"), slider("deflection limit", 3.0, 0.5, 10.0, 0.5, "mm"),
                 slider("bandwidth", 20.0, 5.0, 60.0, 5.0, "rad/s")]
-    button = ipywidgets.Button(description="solve", tooltip="a full-space solve takes tens of seconds")
-    answer = ipywidgets.Label("press solve: a re-solve of the full space takes tens of seconds, so it is not live")
+    button = ipywidgets.Button(description="solve", tooltip="a loaded solve takes up to half a minute")
+    answer = ipywidgets.HTML("press solve: a loaded re-solve takes up to half a minute, so it is not live")
 
-    def solve_now(_):
+    def solve_now(_):  # HTML, escaped: a long answer wraps (a Label cuts it at the panel's edge)
         answer.value = "solving ..."
         try:
-            answer.value = design_response(*(c.value for c in controls), robot_file, space_file).text
+            answer.value = html.escape(design_response(*(c.value for c in controls), robot_file, space_file).text)
         except LedlibError as err:
-            answer.value = str(err)
+            answer.value = html.escape(str(err))
 
     button.on_click(solve_now)
     return ipywidgets.VBox([ipywidgets.HBox(controls), button, answer])
