@@ -107,7 +107,7 @@ def test_a_search_stopped_by_max_boxes_ends_and_claims_nothing(capsys):
     first = capsys.readouterr().out.splitlines()[0]
     gap = float(re.search(r"not proven \(gap ([0-9.e+-]+)\)", first).group(1))
     assert gap > 1e-9 * 15, first  # J: more than the tolerance of a proof
-    assert "design (each design at its lightest drives: no stiffer gears tried) of" in first  # energy: what it covers
+    assert first.startswith("the least-energy design of "), first  # over every drive set, not the lightest alone
 
 
 def test_a_space_proven_infeasible_within_the_cap_is_still_called_so(tmp_path, capsys):

@@ -1,5 +1,6 @@
 """The arm's evaluator against the sizing itself, the bound against exact evaluations, B&B against brute force."""
 
+import dataclasses
 import functools
 import itertools
 import pickle
@@ -72,14 +73,17 @@ def test_the_bound_never_exceeds_any_design_of_a_box(small):
 
 
 def test_the_energy_relaxation_of_a_single_design_is_its_energy():
-    # every sample's least work is exact in the masses, so on one design the bound loses nothing
-    # (a bound over blocks of samples lost 0.4 % where the power changes sign, and proved nothing)
+    # every sample's least work is exact in the masses, so on one design at its lightest drives the bound
+    # loses nothing (a bound over blocks of samples lost 0.4 % where the power changes sign, and proved nothing);
+    # over every drive set (heavier drives in the box too) it may only be lower
     small = _small_problem("energy")
     designs = np.random.default_rng(3).integers(0, small.sizes, (64, len(small.sizes)))
     exact = evaluate_designs(small, designs)
-    low, _ = relaxed_bound(small, designs, designs)
     assert exact.feasible.sum() > 10
+    low, _ = relaxed_bound(dataclasses.replace(small, gear_levels=False), designs, designs)
     np.testing.assert_allclose(low[exact.feasible], exact.objective[exact.feasible], rtol=1e-12)
+    low, _ = relaxed_bound(small, designs, designs)
+    assert (low[exact.feasible] <= exact.objective[exact.feasible] * (1 + 1e-12)).all()
 
 
 def test_branch_and_bound_finds_the_brute_force_optimum(small):

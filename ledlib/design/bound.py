@@ -21,13 +21,15 @@ the box:
   current-limit torques then rule out pairs: the lightest pair left bounds the drive's mass from
   below. That raises the least masses; the bound iterates from below (``ROUNDS`` times). The
   lightest pair sure to pass bounds it from above — among the stiffest gears where stiffer gears
-  are tried (``problem.stiffer_gears``): at no level is a heavier one taken.
+  are tried (``problem.stiffer_gears``): at no level is a heavier one taken; not at all for the
+  energy over every drive set (``problem.every_drive_set``), where any pair that passes may be taken.
 
 A box is infeasible for sure when a joint has no pair left, or even its most favourable corner
 fails a structural check: stress with the least moments and the strongest section factors,
 the wall with no option passing, deflection and natural frequency with the least masses, the
 stiffest sections and the stiffest pairs left. A single design's box that is not ruled out is
-evaluated exactly, over its gear levels (:func:`ledlib.design.levels.lightest_over_levels`).
+evaluated exactly, over its gear levels (:func:`ledlib.design.levels.lightest_over_levels`), or
+for the energy over every drive set by :func:`ledlib.design.energy.energy_values`.
 """
 
 import numpy as np
@@ -46,8 +48,9 @@ MOTOR_CANDIDATES = 4
 
 def box_bound(problem, lo, hi, cutoff=np.inf):
     """``(lower (B,), infeasible (B,))`` for boxes lo..hi (B, 3n) of ``problem``: the bound of
-    :func:`ledlib.design.search.branch_and_bound`, exact on a single design — or, where ``cutoff`` is
-    given, infeasible for a single design that cannot get below it.
+    :func:`ledlib.design.search.branch_and_bound`, exact on a single design (for the energy over every drive
+    set, where its lightest drives' energy is proven least: :func:`ledlib.design.energy.energy_values`) — or,
+    where ``cutoff`` is given, infeasible for a single design that cannot get below it.
 
     Examples
     --------
@@ -63,7 +66,12 @@ def box_bound(problem, lo, hi, cutoff=np.inf):
     lo, hi = np.atleast_2d(np.asarray(lo, dtype=int)), np.atleast_2d(np.asarray(hi, dtype=int))
     low, infeasible = relaxed_bound(problem, lo, hi)
     single = np.flatnonzero(np.all(lo == hi, axis=1) & ~infeasible)
-    if len(single):
+    if len(single) and problem.every_drive_set:
+        from .energy import energy_values
+
+        low[single], feasible = energy_values(problem, lo[single], low[single])
+        infeasible[single] = ~feasible
+    elif len(single):
         from .levels import lightest_over_levels
 
         low[single], feasible, _ = lightest_over_levels(problem, lo[single], cutoff)
@@ -307,7 +315,9 @@ def _lightest(problem, geometry, j, pattern, rows, intervals, D_range, belt_eta)
     mass = pairs.mass_kg[order]
     ok, sure = (_cheap_feasible(load, p, rules)[:, order] for load, p in zip(loads, (pairs, sure_pairs), strict=True))
     sure &= ~(pairs.drive["electrical_model"] | pairs.drive["derates"])[order][None, :]  # monotone checks only
-    if problem.stiffer_gears:  # the lightest sure pair at the top level: at no level is one heavier taken
+    if problem.every_drive_set:  # the least energy may take any pair that passes: none is heavier than taken
+        sure[:] = False
+    elif problem.stiffer_gears:  # the lightest sure pair at the top level: at no level is one heavier taken
         K = problem.stiffness_Nm_per_rad[order]
         sure &= (K >= np.nanmax(K))[None, :]
     found = []

@@ -33,23 +33,24 @@ length, per joint its drive placement (at the joint, or on the base through a be
 drive, for the paper's two cases: the catalog pairs that make the design lightest, each the
 sizing's choice (python -m ledlib size: every check, the mass loop) among the gears at least
 as stiff as its joint's level (a stiffer gear can keep a lighter arm within the deflection or
-frequency limit; --objective energy takes the lightest drives), and the structural checks
+frequency limit; for --objective energy, any drive set of the catalog), and the structural checks
 (stress, wall buckling, the tool's static deflection against --max-deflection-mm, the lowest
 natural frequency against 3 x the control bandwidth, reach). A branch and bound over the
 space with a rigorous lower bound proves the optimum: it prints the design, every check's
 margin, the designs in the space, evaluated and pruned, and the gap (proven: at most 1e-9 of
 the objective, the ties of a flat objective).
 
-The space is the robot file's [design] table, or --space FILE (default, when the robot file
-has none: data/design/paper_arm_space.toml). --objective energy minimises the positive work
-the drives deliver per cycle instead of the moving mass (links, carried drives, belts, frozen
-bodies). --toml writes the design as a robot file that python -m ledlib size --robot reads back
-to the same drives and margins; --csv one row per link and joint with moving_mass_kg; --front
-the exact Pareto front of moving mass against the tool's deflection (within the limit), one row
-per front point: each link's and joint's choices, moving_mass_kg, tool_deflection_m; --report
-one self-contained HTML file (with the front when --front is given): every check and margin of
-the optimum, the search's counts, the sizing's tables of the re-sized design and the design
-drawn to scale.
+The space is the robot file's [design] table, or --space FILE (default, when the robot file has
+none: data/design/paper_arm_space.toml). --objective energy minimises the positive work the
+drives deliver per cycle instead of the moving mass (links, carried drives, belts, frozen
+bodies): proven over every drive set where no heavier carried drive lowers the work (convexity;
+else the gap says by how much the design found may miss). --toml writes the design as a robot
+file that python -m ledlib size --robot reads back to the same drives and margins; --csv one row
+per link and joint with moving_mass_kg; --front the exact Pareto front of moving mass against
+the tool's deflection (within the limit), one row per front point: each link's and joint's
+choices, moving_mass_kg, tool_deflection_m; --report one self-contained HTML file (with the
+front when --front is given): every check and margin of the optimum, the search's counts, the
+sizing's tables of the re-sized design and the design drawn to scale.
 
 --trajectory CSV (repeatable; columns as python -m ledlib size takes them) designs against
 your own joint-space cycles instead of the paper's cases: they hold for every length. --task

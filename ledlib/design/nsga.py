@@ -12,16 +12,16 @@ With one objective NSGA-II's ranking reduces to sorting by the objective, the fe
 :func:`versus_nsga2` runs both on an arm's design problem at equal evaluations.
 """
 
+import dataclasses
 import functools
 import time
-from dataclasses import dataclass
 
 import numpy as np
 
 from ..validate import whole_number
 
 
-@dataclass(frozen=True)
+@dataclasses.dataclass(frozen=True)
 class GeneticResult:
     """NSGA-II's best feasible design (indices, or None) and objective (inf: none feasible met),
     the designs it evaluated, and its run time, s."""
@@ -32,7 +32,7 @@ class GeneticResult:
     seconds: float
 
 
-@dataclass(frozen=True)
+@dataclasses.dataclass(frozen=True)
 class GeneticFront:
     """The non-dominated feasible designs NSGA-II met, by objective 1 rising: ``designs`` (P,)
     index tuples, ``objective_1``, ``objective_2`` (P,); the designs it evaluated, its time, s."""
@@ -154,7 +154,7 @@ def nsga2_front(sizes, bounds, evaluations, population=40, seed=0):
                         len(designs), seconds)
 
 
-@dataclass(frozen=True)
+@dataclasses.dataclass(frozen=True)
 class Comparison:
     """The bounded search's :class:`~ledlib.design.solve.Optimum` beside NSGA-II's :class:`GeneticResult`
     at the same number of evaluations (every box the search bounded, diving too, counts as one)."""
@@ -195,9 +195,12 @@ def versus_nsga2(problem, population=40, seed=0, executor=None):
     (True, True, True)
     """
     from .bound import box_bound
+    from .energy import settle
     from .solve import solve
 
     ours = solve(problem, executor)
     genetic = nsga2_search(problem.sizes, functools.partial(box_bound, problem), ours.boxes + ours.dived, population,
                            seed)
+    if problem.every_drive_set and genetic.design is not None:  # its value may be a bound: the energy it attains
+        genetic = dataclasses.replace(genetic, objective=settle(problem, genetic.design)[0])
     return Comparison(ours, genetic)

@@ -3,8 +3,8 @@
 A design is V = 3 n indices: per link its section option (the space's options of that link
 sorted by mass per metre, lightest first), its length (ascending) and per joint its drive
 placement (``"joint"`` then ``"base"``); its drives are the catalog's pairs that make it lightest,
-found over each joint's gear stiffness level (:mod:`ledlib.design.levels`; the energy objective
-takes the lightest drives). :class:`DesignProblem` holds what every evaluation
+found over each joint's gear stiffness level (:mod:`ledlib.design.levels`; for the energy objective,
+over every drive set of the catalog: :mod:`ledlib.design.energy`). :class:`DesignProblem` holds what every evaluation
 needs and is picklable (arrays and frozen records; no open files), so a Dask worker can bound
 boxes of it. The expensive part — the duty cycles on a geometry, their load columns Y_k
 (:func:`ledlib.sizing.model.load_columns`) and root-moment columns
@@ -88,14 +88,20 @@ class DesignProblem:
     frequency_rad_s: float  # required lowest natural frequency of the arm: multiple x bandwidth
     housing_kg: np.ndarray
     stiffness_Nm_per_rad: np.ndarray  # noqa: N815 (the unit's symbol): each pair's gear, (P,)
-    gear_levels: bool = True  # a design's gears may be stiffer than its lightest drives' (mass objective only)
+    gear_levels: bool = True  # a design's drives may be other than its lightest (else the lightest alone)
 
     @property
     def stiffer_gears(self):
         """Whether each design's drives are the lightest over its joints' gear stiffness levels
         (:func:`ledlib.design.levels.lightest_over_levels`), not the lightest drives alone: for the mass objective
-        (a stiffer, heavier gear can pass the deflection or frequency check; energy is not monotone in mass)."""
+        (a stiffer, heavier gear can pass the deflection or frequency check)."""
         return self.gear_levels and self.objective == "mass"
+
+    @property
+    def every_drive_set(self):
+        """Whether the energy objective ranges over every drive set of the catalog (:mod:`ledlib.design.energy`),
+        not each design's lightest drives alone."""
+        return self.gear_levels and self.objective == "energy"
 
     @property
     def n(self):

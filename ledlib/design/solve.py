@@ -14,6 +14,7 @@ import numpy as np
 
 from ..errors import LedlibError
 from .bound import box_bound
+from .energy import settle
 from .evaluate import STRUCTURAL, evaluate_designs
 from .levels import lightest_over_levels, lowest_levels
 from .result import design_structure, design_toml
@@ -43,6 +44,8 @@ class Optimum:
 #: Boxes split per round: a small batch dives to single designs soon (the first incumbent prunes), a large one
 #: gives an executor more to share out. The paper's space: 32 proves it in about 2,000 boxes.
 BATCH = 32
+#: A box whose bound is within this part of the incumbent is pruned (:func:`ledlib.design.search.branch_and_bound`).
+RTOL = 1e-9
 
 
 def solve(problem, executor=None, max_boxes=10_000_000, batch=BATCH, progress=None, max_seconds=float("inf")):
@@ -60,12 +63,18 @@ def solve(problem, executor=None, max_boxes=10_000_000, batch=BATCH, progress=No
     start = time.perf_counter()
     first = range(problem.n, 3 * problem.n)  # lengths and placements: few choices, the bound's loosest mixes
     r = branch_and_bound(problem.sizes, functools.partial(box_bound, problem), executor=executor, batch=batch,
-                         max_boxes=max_boxes, progress=progress, first=first, with_cutoff=True,
+                         max_boxes=max_boxes, progress=progress, first=first, with_cutoff=True, rtol=RTOL,
                          max_seconds=max_seconds)
-    levels = () if r.design is None else lightest_over_levels(problem, [r.design])[2][0]
-    levels = tuple(float(x) for x in (lowest_levels(problem, r.design, levels) if np.any(levels) else levels))
-    return Optimum(r.design, r.objective, r.total, r.evaluated, r.pruned, r.boxes, r.gap, r.proven,
-                   time.perf_counter() - start, r.dived, levels)
+    objective, gap, proven = r.objective, r.gap, r.proven
+    if r.design is not None and problem.every_drive_set:  # the search's least bounds every design: is it attained?
+        objective, levels = settle(problem, r.design)
+        gap = objective - (r.objective - r.gap)
+        proven &= gap <= RTOL * abs(objective)
+    else:
+        levels = () if r.design is None else lightest_over_levels(problem, [r.design])[2][0]
+        levels = tuple(float(x) for x in (lowest_levels(problem, r.design, levels) if np.any(levels) else levels))
+    return Optimum(r.design if np.isfinite(objective) else None, objective, r.total, r.evaluated, r.pruned, r.boxes,
+                   gap, proven, time.perf_counter() - start, r.dived, levels)
 
 
 def evaluate_optimum(problem, found):
@@ -99,7 +108,7 @@ def describe(problem, found, catalog, robot_path, resized=None):
 
     e, structure, sized = resized or resize(problem, found, catalog)
     options, _, placements = problem.split(np.array([found.design]))
-    drives = "" if problem.stiffer_gears else " (each design at its lightest drives: no stiffer gears tried)"
+    drives = "" if problem.gear_levels else " (each design at its lightest drives alone)"
     lines = [f"the {'lightest' if problem.objective == 'mass' else 'least-energy'} design{drives} of "
              f"{problem.space.source}: "
              f"{'proven' if found.proven else 'not proven'} (gap {found.gap:.3g}); {found.total:,} designs, "
@@ -117,13 +126,14 @@ def describe(problem, found, catalog, robot_path, resized=None):
         rows.append({"row": "link", "number": i + 1, "material": o.material, "section": o.section.describe(),
                      "length_m": structure.lengths_m[i], "tube_mass_kg": tubes[i]})
     lines.append("joints:")
+    lightest_pass = evaluate_designs(problem, [found.design]).feasible[0]  # else a level keeps the arm stiff enough
+    why = "that heavier drive does less work" if lightest_pass else "with the lightest gear this arm is too compliant"
     for j, sel in enumerate(sized.selections):
         place = problem.space.placements[j][placements[0, j]]
         least = structure.drives[j].min_gear_stiffness_Nm_per_rad
         lines.append(f"  joint {j + 1}: drive {'on the base (belt)' if place == 'base' else 'at the joint'}, "
                      f"{sel.gear} + {sel.motor}, {sel.drive_mass_kg:.4f} kg; tightest {sel.tightest_check} "
-                     f"{sel.tightest_margin:+.3g}" + (f"; its gear at least {least:,.0f} N·m/rad stiff (with the "
-                                                      "lightest gear this arm is too compliant)"
+                     f"{sel.tightest_margin:+.3g}" + (f"; its gear at least {least:,.0f} N·m/rad stiff ({why})"
                                                       if least > 0 else ""))
         rows.append({"row": "joint", "number": j + 1, "placement": place, "gear": sel.gear, "motor": sel.motor,
                      "drive_mass_kg": sel.drive_mass_kg, "tightest_margin": sel.tightest_margin,
