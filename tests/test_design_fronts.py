@@ -4,6 +4,9 @@
 import csv
 import io
 import itertools
+import re
+import shutil
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,12 +15,14 @@ from ledlib.cli import main
 from ledlib.design.bound import relaxed_bounds
 from ledlib.design.compliances import covered
 from ledlib.design.evaluate import evaluate_designs
-from ledlib.design.fronts import cycle_front, deflection_front, front_csv, front_rows, timed_problem
-from ledlib.design.levels import lightest_over_levels
+from ledlib.design.fronts import cycle_front, deflection_front, front_csv, front_rows, gear_levels, timed_problem
+from ledlib.design.levels import lightest_over_levels, too_compliant
 from ledlib.design.nsga import versus_nsga2
 from ledlib.design.problem import design_problem
 from ledlib.design.space import space_from_dict
 from ledlib.sizing import load_structure
+from ledlib.sizing.catalogs import load_catalogs
+from ledlib.sizing.checks import pair_table
 
 SECTIONS = ["SHS 40x40x2 EN 10219", "SHS 60x60x3 EN 10219", "SHS 80x80x4 EN 10210"]
 CFRP = {"materials": ["cfrp_quasi_isotropic"], "section": "box_tube", "outer_m": [0.05, 0.05], "step_m": 0.01,
@@ -63,36 +68,55 @@ def small():
     return structure, problem, deflection_front(problem)
 
 
-def test_the_mass_deflection_front_is_the_brute_force_front(small):
-    _, problem, front = small
+def narrow_pairs(folder):
+    """The pairs of the catalog's CSG gears of sizes 14 and 17 alone (four stiffnesses) and its motors, the catalog
+    written to ``folder``: few enough gear stiffnesses per joint to try every combination."""
+    header, *rows = Path("data/actuators/strain_wave_gears.csv").read_text().splitlines(keepends=True)
+    (folder / "strain_wave_gears.csv").write_text(header + "".join(r for r in rows if re.match("CSG-(14|17)-", r)))
+    shutil.copy("data/actuators/servo_motors.csv", folder)
+    return pair_table(load_catalogs([str(folder)]))
+
+
+@pytest.fixture(scope="module")
+def narrow(tmp_path_factory):
+    """The small space with :func:`narrow_pairs`, and its front."""
+    structure = load_structure()
+    problem = design_problem(structure, small_space(structure), narrow_pairs(tmp_path_factory.mktemp("catalog")),
+                             max_deflection_m=0.01)
+    return problem, deflection_front(problem)
+
+
+def test_the_mass_deflection_front_is_the_brute_force_front(narrow):
+    problem, front = narrow
+    assert len(gear_levels(problem)) == 4
     assert_is_the_brute_force_front(problem, front)
-    assert len(front.designs) >= 3
+    designs = [d[:12] for d in front.designs]
+    assert len(designs) >= 3 and len(set(designs)) < len(designs)  # one design twice: a stiffer, heavier gear
 
 
 def assert_is_the_brute_force_front(problem, front):
-    """Every design at its lightest drives over the gear levels, and each drive it has on the base at every
-    level (that drive is no moving mass), compared with every other."""
+    """Every design at every gear stiffness of each pitch joint (its drive there the lightest pair that passes of
+    the gears of that stiffness), compared with every other. A design that fails a check other than deflection or
+    frequency at its lightest drives fails it with any (heavier drives load the arm more): those are left out."""
     designs = np.array(list(itertools.product(*map(range, problem.sizes))))
-    mass, feasible, least = lightest_over_levels(problem, designs)
-    on_arm = np.array([seat.on_link > 0 for seat in problem.structure.drives])
-    free = (~on_arm[None, :] | problem.base(problem.split(designs)[2]))[:, 1:]  # pitch joints not carried
-    K = problem.stiffness_Nm_per_rad
-    levels = np.r_[0.0, np.unique(K[np.isfinite(K)])]
+    lightest = evaluate_designs(problem, designs)
+    designs = designs[lightest.feasible | too_compliant(lightest)]
+    grid = np.array(list(itertools.product(gear_levels(problem), repeat=problem.n - 1)))
+    least, most = (np.column_stack([np.full(len(grid), first), grid]) for first in (0.0, np.inf))
+    C, G = len(designs), len(grid)
+    e = evaluate_designs(problem, np.repeat(designs, G, axis=0), np.tile(least, (C, 1)), np.tile(most, (C, 1)))
     points = {}
-    for c in np.flatnonzero(feasible):
-        joints = 1 + np.flatnonzero(free[c])
-        tries = np.tile(least[c], (len(levels) ** len(joints), 1))
-        tries[:, joints] = np.array(list(itertools.product(levels, repeat=len(joints)))).reshape(len(tries), -1)
-        e = evaluate_designs(problem, np.tile(designs[c], (len(tries), 1)), tries)
-        np.testing.assert_allclose(e.moving_mass_kg[e.feasible], mass[c], rtol=1e-12)  # a drive on the base: no mass
-        points[tuple(designs[c])] = set(zip(e.moving_mass_kg[e.feasible].tolist(), e.deflection_m[e.feasible].tolist(),
-                                           strict=True))
+    for c in range(C):
+        ok = e.feasible[c * G:(c + 1) * G]
+        points[tuple(designs[c])] = set(zip(e.moving_mass_kg[c * G:(c + 1) * G][ok].tolist(),
+                                           e.deflection_m[c * G:(c + 1) * G][ok].tolist(), strict=True))
     expected = brute_force_front(set().union(*points.values()))
     assert front.proven
     assert list(zip(front.objective_1.tolist(), front.objective_2.tolist(), strict=True)) == expected
     assert_no_dominated_point(front)
+    V = 3 * problem.n
     for design, m, d in zip(front.designs, front.objective_1, front.objective_2, strict=True):
-        assert (m, d) in points[design]  # each point is its design's own figures
+        assert (m, d) in points[design[:V]]  # each point is its design's own figures
 
 
 def test_the_deflection_bound_never_exceeds_a_design_of_its_box(small):
@@ -170,7 +194,7 @@ def test_design_front_writes_one_row_per_front_point(small, tmp_path, capsys):
     assert {r["link2_length_m"] for r in rows} <= {"0.4", "0.45"} and rows[0]["joint4_placement"] in ("joint", "base")
     assert front_csv(front_rows(problem, front)) == out.read_text()
     levels = [[float(r[f"joint{j}_min_gear_stiffness_Nm_per_rad"]) for j in range(1, 5)] for r in rows]
-    e = evaluate_designs(problem, np.array(front.designs), levels)  # the design and its levels give the point
+    e = evaluate_designs(problem, np.array(front.designs)[:, :12], levels)  # the design, its levels: the point
     assert e.feasible.all() and e.moving_mass_kg.tolist() == front.objective_1.tolist()
     assert e.deflection_m.tolist() == front.objective_2.tolist() and any(map(any, levels))
 

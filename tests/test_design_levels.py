@@ -11,7 +11,7 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 import pytest
 from test_design_command import SPACE
-from test_design_fronts import assert_is_the_brute_force_front
+from test_design_fronts import assert_is_the_brute_force_front, narrow_pairs
 
 from ledlib.cli import main
 from ledlib.design.bound import box_bound, relaxed_bound
@@ -83,10 +83,15 @@ def test_the_relaxation_never_exceeds_the_lightest_over_levels_of_a_box(tiny):
         assert not infeasible[0] and low[0] <= objective[inside].min() + 1e-12
 
 
-def test_the_mass_deflection_front_holds_the_designs_only_stiffer_gears_make_feasible(tiny):
-    problem, _, (objective, _, _) = tiny
+def test_the_mass_deflection_front_holds_the_designs_only_stiffer_gears_make_feasible(tmp_path):
+    s = load_structure()
+    problem = design_problem(s, space_from_dict(tomllib.loads(SPACE)["design"], s), narrow_pairs(tmp_path),
+                             max_deflection_m=LIMIT_M)
+    designs = np.array(list(itertools.product(*(range(k) for k in problem.sizes))))
+    objective, feasible, _ = lightest_over_levels(problem, designs)
+    assert evaluate_designs(problem, designs).feasible.sum() < feasible.sum()  # stiffer gears make designs pass
     front = deflection_front(problem)
-    assert_is_the_brute_force_front(problem, front)  # 8 designs feasible, not the lightest drives' 1
+    assert_is_the_brute_force_front(problem, front)
     assert front.objective_1[0] == objective.min() and len(front.designs) >= 2
 
 

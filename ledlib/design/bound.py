@@ -34,6 +34,7 @@ for the energy over every drive set by :func:`ledlib.design.energy.energy_values
 
 import numpy as np
 
+from ..sizing.seats import stiff_enough
 from ..sizing.selection import _cheap_feasible
 from .compliances import combinations, covered, unit_responses
 from .evaluate import G_M_S2
@@ -85,13 +86,14 @@ def relaxed_bound(problem, lo, hi):
     return best, infeasible
 
 
-def relaxed_bounds(problem, lo, hi, front=None):
+def relaxed_bounds(problem, lo, hi, front=None, floor=None, ceiling=None):
     """The relaxation's lower bound of the objective, of the tool's static deflection, m (what the
     deflection check of the most favourable corner computes), and infeasible-for-sure, (B,) each.
 
     ``front`` given — ``(masses kg, deflections m)``, masses rising, of feasible designs — a box is also
     called infeasible where each combination of its drives (:func:`_coupled_drives`) is no better than a
-    point of it in both, and its bounds are the least over the other combinations.
+    point of it in both, and its bounds are the least over the other combinations. ``floor`` and ``ceiling``
+    (B, n): each joint's least and greatest gear stiffness in the box, N·m/rad (default 0 and inf: any gear).
     """
     n = problem.n
     best, deflection = np.full(len(lo), np.inf), np.full(len(lo), np.inf)
@@ -99,7 +101,8 @@ def relaxed_bounds(problem, lo, hi, front=None):
         inside = np.all((lo[:, n:2 * n] <= key) & (np.array(key) <= hi[:, n:2 * n]), axis=1)
         if inside.any() and geometry.blocks and geometry.reach_m >= 0:
             rows = np.flatnonzero(inside)
-            value, least, _ = _scenario(problem, geometry, lo[rows], hi[rows], front)
+            value, least, _ = _scenario(problem, geometry, lo[rows], hi[rows], front,
+                                        *(None if x is None else x[rows] for x in (floor, ceiling)))
             best[rows], deflection[rows] = np.minimum(best[rows], value), np.minimum(deflection[rows], least)
     return best, deflection, ~np.isfinite(best)
 
@@ -156,12 +159,14 @@ def _placements(problem, lo, hi):
     return joint, base
 
 
-def _scenario(problem, geometry, lo, hi, front=None):
+def _scenario(problem, geometry, lo, hi, front=None, floor=None, ceiling=None):
     """The bound of boxes (R,) restricted to one length combination (inf: infeasible for sure, or, with
-    ``front``, no better than it: :func:`relaxed_bounds`)."""
+    ``front``, no better than it; ``floor``, ``ceiling`` each joint's gear stiffness range: :func:`relaxed_bounds`)."""
     n, s = problem.n, geometry.structure
-    ol, oh, pl, ph = lo[:, :n], hi[:, :n], lo[:, 2 * n:], hi[:, 2 * n:]
+    ol, oh, pl, ph = lo[:, :n], hi[:, :n], lo[:, 2 * n:3 * n], hi[:, 2 * n:3 * n]
     R = len(lo)
+    floor = np.zeros((R, n)) if floor is None else floor
+    ceiling = np.full((R, n), np.inf) if ceiling is None else ceiling
     can_joint, can_base = _placements(problem, pl, ph)
     only_base = can_base & ~can_joint
     tubes = [np.stack([t.mass_per_m[o[:, i]] * s.lengths_m[i] for i, t in enumerate(problem.tables)], axis=1)
@@ -205,7 +210,8 @@ def _scenario(problem, geometry, lo, hi, front=None):
                 rows = np.flatnonzero((can_joint[:, j] == pattern[0]) & (can_base[:, j] == pattern[1]))
                 if len(rows):
                     new[rows, j], cap[rows, j], allowed[rows, j] = _lightest(problem, geometry, j, pattern, rows,
-                                                                             intervals, D_range, belt_eta[j])
+                                                                             intervals, D_range, belt_eta[j],
+                                                                             floor[rows, j], ceiling[rows, j])
         dead |= ~np.isfinite(new).all(axis=1)
         raised = np.where(dead[:, None], d_lo, np.maximum(d_lo, new + problem.housing_kg))
         lowered = np.where(dead[:, None], d_hi, np.minimum(d_hi, cap + problem.housing_kg))
@@ -292,10 +298,11 @@ def _lumped_tips(structure, tips, fixed):
     return out
 
 
-def _lightest(problem, geometry, j, pattern, rows, intervals, D_range, belt_eta):
+def _lightest(problem, geometry, j, pattern, rows, intervals, D_range, belt_eta, floor, ceiling):
     """For joint j and the boxes ``rows``: the lightest pair mass that may drive it (kg; inf: none), the
     heaviest it may have (the lightest pair sure to pass for every design of the box: the selection
-    never takes a heavier one; inf: none sure), and which pairs may (R', P).
+    never takes a heavier one; inf: none sure), and which pairs may (R', P): of the gears at least
+    ``floor`` and at most ``ceiling`` (R',) stiff, N·m/rad.
 
     The gear torque of a joint torque T is ``T / η`` driving, ``T η`` driven back, whatever q̇'s sign
     within a block: it lies between the least and the greatest of those at the interval's ends.
@@ -315,11 +322,14 @@ def _lightest(problem, geometry, j, pattern, rows, intervals, D_range, belt_eta)
     mass = pairs.mass_kg[order]
     ok, sure = (_cheap_feasible(load, p, rules)[:, order] for load, p in zip(loads, (pairs, sure_pairs), strict=True))
     sure &= ~(pairs.drive["electrical_model"] | pairs.drive["derates"])[order][None, :]  # monotone checks only
+    K = problem.stiffness_Nm_per_rad[order]
+    ok &= stiff_enough(K, floor) & ~(K[None, :] > ceiling[:, None])  # the selection's rule at the levels
+    ranged = np.isfinite(ceiling)[:, None]  # gears of one stiffness (a front's point): never one heavier than its sure
+    sure &= np.where(ranged, (floor == ceiling)[:, None] & (K[None, :] == ceiling[:, None]), True)
     if problem.every_drive_set:  # the least energy may take any pair that passes: none is heavier than taken
         sure[:] = False
     elif problem.stiffer_gears:  # the lightest sure pair at the top level: at no level is one heavier taken
-        K = problem.stiffness_Nm_per_rad[order]
-        sure &= (K >= np.nanmax(K))[None, :]
+        sure &= ranged | (K >= np.nanmax(K))[None, :]
     found = []
     for side, mask in enumerate((ok, sure)):
         ranked = np.argsort(~mask, axis=1, kind="stable")[:, :MOTOR_CANDIDATES + 1]

@@ -47,8 +47,9 @@ bodies): proven over every drive set where no heavier carried drive lowers the w
 else the gap says by how much the design found may miss). --toml writes the design as a robot
 file that python -m ledlib size --robot reads back to the same drives and margins; --csv one row
 per link and joint with moving_mass_kg; --front the exact Pareto front of moving mass against
-the tool's deflection (within the limit), one row per front point: each link's and joint's
-choices, moving_mass_kg, tool_deflection_m; --report one self-contained HTML file (with the
+the tool's deflection (within the limit) over every drive set (a stiffer, heavier gear is a
+point of its own), one row per front point: each link's and joint's choices, moving_mass_kg,
+tool_deflection_m, each joint's gear stiffness; --report one self-contained HTML file (with the
 front when --front is given): every check and margin of the optimum, the search's counts, the
 sizing's tables of the re-sized design and the design drawn to scale.
 
@@ -245,7 +246,7 @@ def front_points(problem, path, notes, max_boxes=MAX_BOXES):
     from .fronts import deflection_front, front_csv, front_rows
 
     front = deflection_front(problem, max_boxes=max_boxes)
-    print(f"mass-deflection front: {len(front.designs)} designs, " + ("proven" if front.proven else
+    print(f"mass-deflection front: {len(front.designs)} points, " + ("proven" if front.proven else
           f"NOT proven: stopped at --max-boxes {max_boxes:,}, points may be missing or dominated") +
           f" ({front.evaluated:,} evaluated, {front.boxes:,} boxes)", file=notes)
     rows = front_rows(problem, front)

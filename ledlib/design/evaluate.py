@@ -87,16 +87,17 @@ def efficiencies(problem, base):
     return np.where(base, eta, 1.0)
 
 
-def _loop(problem, geometry, options, base, placements, least):
+def _loop(problem, geometry, options, base, placements, least, most):
     """The mass loop of :func:`ledlib.sizing.arm.size_variants` for C designs of one geometry, each joint's
-    pairs those of its placement with gears at least ``least`` stiff (C, n), N·m/rad."""
+    pairs those of its placement with gears at least ``least`` and at most ``most`` stiff (C, n), N·m/rad."""
     C, n, rules = len(options), problem.n, problem.rules
     drive = np.tile(geometry.structure.assumed_drive_kg(), (C, 1))
     eta = efficiencies(problem, base)
     extra, inertia = belt_terms(problem, geometry, base)
     choice, tight = np.full((C, n), -1), np.full((C, n), np.nan)
     history, done, converged = [], np.zeros(C, bool), np.zeros(C, bool)
-    usable = [stiff_enough(problem.stiffness_Nm_per_rad, least[:, j]) for j in range(n)]  # (C, P) per joint
+    K = problem.stiffness_Nm_per_rad
+    usable = [stiff_enough(K, least[:, j]) & ~(K[None, :] > most[:, j, None]) for j in range(n)]  # (C, P) per joint
     for _ in range(MAX_ROUNDS):
         rows = np.flatnonzero(~done)
         theta, _ = thetas(problem, geometry, options[rows], drive[rows], base[rows])
@@ -125,9 +126,10 @@ def _loop(problem, geometry, options, base, placements, least):
     return choice, tight, drive, converged
 
 
-def evaluate_designs(problem, designs, least=None):
+def evaluate_designs(problem, designs, least=None, most=None):
     """Evaluate designs (C, 3n) exactly (see the module text); returns an :class:`Evaluation`.
-    ``least`` (C, n): each joint's least gear stiffness, N·m/rad (default 0: any gear).
+    ``least`` (C, n): each joint's least gear stiffness, N·m/rad (default 0: any gear); ``most`` (C, n) its
+    greatest (default inf: any).
 
     Examples
     --------
@@ -146,6 +148,7 @@ def evaluate_designs(problem, designs, least=None):
     C, n = len(designs), problem.n
     base = problem.base(placements)
     least = np.zeros((C, n)) if least is None else np.broadcast_to(np.asarray(least, dtype=float), (C, n))
+    most = np.full((C, n), np.inf) if most is None else np.broadcast_to(np.asarray(most, dtype=float), (C, n))
     out = {"choice": np.full((C, n), -1), "drive_margin": np.full((C, n), np.nan), "drive_kg": np.zeros((C, n)),
            "converged": np.zeros(C, bool), "deflection_m": np.full(C, np.nan), "frequency_rad_s": np.full(C, np.nan),
            "objective": np.full(C, np.inf), "moving_mass_kg": np.full(C, np.nan),
@@ -159,7 +162,7 @@ def evaluate_designs(problem, designs, least=None):
         if not geometry.trajectories:
             continue
         choice, tight, drive, converged = _loop(problem, geometry, options[rows], base[rows], placements[rows],
-                                                least[rows])
+                                                least[rows], most[rows])
         out["choice"][rows], out["drive_margin"][rows], out["drive_kg"][rows] = choice, tight, drive
         out["converged"][rows] = converged
         theta, tubes = thetas(problem, geometry, options[rows], drive, base[rows])

@@ -4,21 +4,21 @@ Both run :func:`ledlib.design.front.pareto_front` with a bound on boxes that hol
 in the box and is exact on a single design (:func:`~ledlib.design.evaluate.evaluate_designs`):
 
 * **mass – deflection** over the problem's feasible designs (every check passes, the deflection
-  within ``problem.max_deflection_m``: raise that limit to see more of the front), each with its
-  lightest drives over the gear levels (:mod:`ledlib.design.levels`: those of the optimum) — a design
-  too compliant with its lightest drives is on it with the stiffer gears that make it pass — and each
-  drive on the base with its stiffest gear that passes (no moving mass: a stiffer gear there lowers
-  the deflection for nothing, :func:`~ledlib.design.levels.stiffest_base_gears`). A carried gear
-  stiffer than its design's lightest feasible drives would add heavier points of the same design,
-  which this front leaves out. A box's mass
-  bound is :func:`~ledlib.design.bound.relaxed_bound`'s, its deflection bound the deflection of its
-  most favourable corner (:func:`~ledlib.design.bound.relaxed_bounds`: the lightest masses, the
-  stiffest sections and the stiffest pairs left): the deflection grows with every mass and
-  compliance and falls with every E I, so no design of the box deflects less. The search passes
+  within ``problem.max_deflection_m``: raise that limit to see more of the front) and **every drive set
+  of the catalog**: one more variable per pitch joint, its gear's stiffness (:func:`gear_levels`), the
+  drive there the lightest pair that passes of the gears of that stiffness. Any drive set that passes
+  is matched so at no more mass and the same stiffnesses, so deflects no more (the argument of
+  :mod:`ledlib.design.levels`): the front over designs × stiffnesses is the front over designs × drive
+  sets — a stiffer, heavier carried gear is a point of its own, and a drive on the base (no moving
+  mass) is on the front with its stiffest gear that passes. A box's mass bound is the relaxation's
+  (:func:`~ledlib.design.bound.relaxed_bounds`) with each joint's gears restricted to the box's
+  stiffnesses, its deflection bound the deflection of its most favourable corner (the lightest masses,
+  the stiffest sections and the stiffest pairs left): the deflection grows with every mass and
+  compliance and falls with every E I, so no design of the box deflects less. The search splits a
+  design's variables before its gears' (a single design's bound is tighter than a mix's) and passes
   the front met so far: each combination of the box's drives (a gear at least so stiff and the
   lightest allowed pair that is, per pitch joint) gives a least mass and a least deflection
-  together, a box whose every combination is no better than a point met is pruned, and its bounds
-  are the least over the others (on the full space: 26 % fewer designs evaluated in 100,000 boxes).
+  together, and a box whose every combination is no better than a point met is pruned.
 * **mass – cycle time** over the space × a list of move times (the case-specific part of both
   cases, 7 → … → 9, :func:`ledlib.cases.build_case`'s ``move_time_s``): one more variable, the
   move-time level, fastest first; one :class:`~ledlib.design.problem.DesignProblem` per level (the
@@ -38,7 +38,6 @@ import numpy as np
 from .bound import box_bound, relaxed_bounds
 from .evaluate import evaluate_designs
 from .front import pareto_front
-from .levels import lightest_over_levels, stiffest_base_gears
 from .problem import design_problem
 
 #: The columns of the front's CSV after each link's and joint's choices (units in the names).
@@ -46,35 +45,54 @@ OBJECTIVE_COLUMNS = {"deflection": ("moving_mass_kg", "tool_deflection_m"),
                      "cycle": ("moving_mass_kg", "cycle_time_s", "move_time_s")}
 
 
-def front_levels(problem, designs):
-    """``(feasible (C,), levels (C, n) N·m/rad)`` of single designs (C, 3n) of a mass-objective ``problem`` as the
-    mass – deflection front takes them: the lightest drives over the gear levels, the base drives' gears the
-    stiffest that pass (:func:`~ledlib.design.levels.stiffest_base_gears`)."""
-    _, feasible, least = lightest_over_levels(problem, designs)
-    return feasible, stiffest_base_gears(problem, designs, least, feasible)
+def gear_levels(problem):
+    """The stiffnesses a pitch joint's gear may have on the mass – deflection front, N·m/rad (Z,): the catalog's,
+    rising (a front point's drive at a joint is the lightest that passes of the gears of its stiffness).
+
+    >>> from ledlib.sizing import load_structure
+    >>> from ledlib.design.space import space_from_dict
+    >>> s = load_structure()
+    >>> gear_levels(design_problem(s, space_from_dict({}, s)))[:3].round(1).tolist()
+    [5700.0, 7100.0, 13000.0]
+    """
+    K = problem.stiffness_Nm_per_rad
+    return np.unique(K[np.isfinite(K)])
+
+
+def front_sizes(problem):
+    """The front's choices per variable: the space's, then a gear stiffness per pitch joint (joints 2..n)."""
+    return (*problem.sizes, *(len(gear_levels(problem)),) * (problem.n - 1))
+
+
+def gear_range(problem, lo, hi):
+    """Each joint's least and greatest gear stiffness, N·m/rad, ``(floor, ceiling)`` (B, n) each, in boxes lo..hi
+    (B, :func:`front_sizes`): joint 1, off the pitch chain, any gear (its lightest)."""
+    levels, V, B = gear_levels(problem), 3 * problem.n, len(lo)
+    return (np.column_stack([np.zeros(B), levels[lo[:, V:]]]), np.column_stack([np.full(B, np.inf), levels[hi[:, V:]]]))
 
 
 def deflection_bounds(problem, lo, hi, front=None):
-    """``(mass, deflection m, infeasible)`` (B,) each for boxes lo..hi (B, 3n): the bounds of the
-    mass – deflection front (see the module text), exact on single designs; with the ``front`` met so
-    far, infeasible where no design can be better than its points (:func:`~ledlib.design.bound.relaxed_bounds`).
+    """``(mass, deflection m, infeasible)`` (B,) each for boxes lo..hi (B, :func:`front_sizes`): the bounds of the
+    mass – deflection front (see the module text), exact on single designs; with the ``front`` met so far,
+    infeasible where no design can be better than its points (:func:`~ledlib.design.bound.relaxed_bounds`).
 
     >>> from ledlib.sizing import load_structure
     >>> from ledlib.design.space import space_from_dict
     >>> s = load_structure()
     >>> p = design_problem(s, space_from_dict({}, s))
-    >>> mass, deflection, infeasible = deflection_bounds(p, np.zeros((1, 12), int), np.zeros((1, 12), int))
-    >>> round(float(mass[0]), 3), round(float(deflection[0]) * 1000, 3), bool(infeasible[0])
-    (12.431, 2.269, False)
+    >>> point = np.array([[0] * 12 + [5, 1, 0], [0] * 12 + [11] * 3])   # joints 2-4: 29,000, 7,100, 5,700 N·m/rad;
+    >>> mass, deflection, infeasible = deflection_bounds(p, point, point)  # then each at 230,000
+    >>> mass.round(3).tolist(), (deflection * 1000).round(3).tolist(), infeasible.tolist()   # its lightest drives
+    ([12.431, 25.912], [2.269, 0.515], [False, False])
     """
     lo, hi = np.atleast_2d(np.asarray(lo, dtype=int)), np.atleast_2d(np.asarray(hi, dtype=int))
-    problem = dataclasses.replace(problem, objective="mass")
-    mass, deflection, infeasible = relaxed_bounds(problem, lo, hi, front)
+    problem, V = dataclasses.replace(problem, objective="mass"), 3 * problem.n
+    floor, ceiling = gear_range(problem, lo, hi)
+    mass, deflection, infeasible = relaxed_bounds(problem, lo[:, :V], hi[:, :V], front, floor, ceiling)
     single = np.flatnonzero(np.all(lo == hi, axis=1) & ~infeasible)
     if len(single):
-        feasible, least = front_levels(problem, lo[single])
-        e = evaluate_designs(problem, lo[single], least)
-        mass[single], deflection[single], infeasible[single] = e.objective, e.deflection_m, ~feasible
+        e = evaluate_designs(problem, lo[single, :V], floor[single], ceiling[single])
+        mass[single], deflection[single], infeasible[single] = e.objective, e.deflection_m, ~e.feasible
     return mass, np.where(infeasible, np.inf, deflection), infeasible
 
 
@@ -84,8 +102,8 @@ def deflection_front(problem, executor=None, **search):
     ``search``: :func:`~ledlib.design.front.pareto_front`'s ``batch``, ``chunk``, ``max_boxes``, ``progress``.
     """
     mass_problem = dataclasses.replace(problem, objective="mass")
-    first = range(problem.n, 3 * problem.n)  # lengths and placements, as the optimum's search splits them
-    return pareto_front(problem.sizes, functools.partial(deflection_bounds, mass_problem), executor,
+    first = range(3 * problem.n)  # the design before its gears: a design's bound is tighter than a mix's
+    return pareto_front(front_sizes(problem), functools.partial(deflection_bounds, mass_problem), executor,
                         **{"first": first, "with_front": True} | search)
 
 
@@ -148,8 +166,8 @@ def front_rows(problem, front, timed=None):
     ``timed`` the :class:`TimedProblem` of a cycle front (None: a deflection front).
     """
     rows, levels = [], np.zeros((len(front.designs), problem.n))
-    if timed is None and front.designs:  # each point's gear levels, as the front took them
-        levels = front_levels(dataclasses.replace(problem, objective="mass"), np.array(front.designs))[1]
+    if timed is None and front.designs:  # each point's gear levels
+        levels = gear_range(problem, np.array(front.designs), np.array(front.designs))[0]
     for design, first, second, least in zip(front.designs, front.objective_1, front.objective_2, levels, strict=True):
         options, lengths, placements = (part[0] for part in problem.split([design[:3 * problem.n]]))
         row = {"point": len(rows) + 1}

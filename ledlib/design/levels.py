@@ -129,41 +129,6 @@ def lowest_levels(problem, design, least):
     return least
 
 
-def stiffest_base_gears(problem, designs, least, feasible):
-    """``least`` (C, n) of designs (C, 3n) with each pitch joint whose drive is on the base raised to the level
-    of the stiffest gear that keeps its ``feasible`` design so: that drive is no moving mass, so its stiffer gear
-    lowers the tool's deflection at no cost (the mass – deflection front's choice among equally light drives).
-
-    Joint by joint (each try holds the joints raised before it, so the result is a state that passed), from
-    the stiffest level down, the first that passes: a lower level takes that pair or a softer one.
-
-    >>> from ledlib.sizing import load_structure
-    >>> from ledlib.design.problem import design_problem
-    >>> from ledlib.design.space import space_from_dict
-    >>> s = load_structure()
-    >>> belt = {"belt_efficiency": 0.95, "belt_mass_kg": 0.3, "belt_inertia_kgm2": 1e-4,
-    ...         "belt_stiffness_Nm_per_rad": 2e4}
-    >>> p = design_problem(s, space_from_dict({"joints": [{"joint": 4, "placements": ["base"]} | belt]}, s))
-    >>> stiffest_base_gears(p, [[0] * 12], [[0.0] * 4], [True]).tolist()   # joint 4's drive on the base
-    [[0.0, 0.0, 0.0, 230000.0]]
-    """
-    designs, least = np.atleast_2d(np.asarray(designs, dtype=int)), np.array(least, dtype=float)
-    on_arm = np.array([seat.on_link > 0 for seat in problem.structure.drives])[None, :]
-    free = (~on_arm | problem.base(problem.split(designs)[2])) & np.asarray(feasible, bool)[:, None]
-    K = problem.stiffness_Nm_per_rad
-    for j in range(1, problem.n):  # joint 1 is off the pitch chain: its gear does not change the deflection
-        rows = np.flatnonzero(free[:, j])
-        for level in np.unique(K[np.isfinite(K)])[::-1]:
-            if not len(rows):
-                break
-            tries = least[rows]
-            tries[:, j] = np.maximum(level, tries[:, j])
-            passes = evaluate_designs(problem, designs[rows], tries).feasible
-            least[rows[passes], j] = tries[passes, j]
-            rows = rows[~passes]
-    return least
-
-
 def too_compliant(evaluation):
     """Designs (C,) whose drives all pass and whose every structural check passes but deflection or frequency,
     one of those failing."""
