@@ -5,13 +5,17 @@
 
 
 def design_figures(drawing, front=None):
-    """The report's figures: the design to scale, and the front when given (the design's
-    ``drawing["moving_mass_kg"]`` marked on it); list of (caption, Figure).
+    """The report's figures: the design to scale, and the mass – deflection front when given (its rows, as
+    :func:`ledlib.design.fronts.front_rows` gives them; the design's ``drawing["moving_mass_kg"]`` marked on it);
+    list of (caption, Figure).
 
     >>> drawing = {"lengths_m": [0.4, 0.4, 0.35, 0.15], "outer_m": [0.04] * 4, "labels": ["steel"] * 4,
     ...            "placements": ["joint", "joint", "base", "base"], "moving_mass_kg": 7.1}
-    >>> [caption[:22] for caption, _ in design_figures(drawing, [{"moving_mass_kg": 7.1, "deflection_mm": 2.6}])]
-    ['The chosen design to s', 'The Pareto front']
+    >>> front = [{"point": 1, "moving_mass_kg": 7.1, "tool_deflection_m": 0.0026},
+    ...          {"point": 2, "moving_mass_kg": 7.3, "tool_deflection_m": 0.0022}]   # the front CSV's rows
+    >>> figures = design_figures(drawing, front)
+    >>> [caption[:22] for caption, _ in figures], figures[1][1].axes[0].lines[0].get_ydata().round(3).tolist()
+    (['The chosen design to s', 'The Pareto front'], [2.6, 2.2])
     """
     from matplotlib.figure import Figure
 
@@ -22,7 +26,8 @@ def design_figures(drawing, front=None):
     out = [("The chosen design to scale: tubes' outer size and length; drives at their joint or on the base", fig)]
     if front:
         figure = Figure(figsize=(6, 4), layout="constrained")
-        plot_front(figure.subplots(), front, drawing.get("moving_mass_kg"))
+        plot_front(figure.subplots(), [p["moving_mass_kg"] for p in front],
+                   [1000 * p["tool_deflection_m"] for p in front], "tool deflection, mm", drawing.get("moving_mass_kg"))
         out.append(("The Pareto front", figure))
     return out
 

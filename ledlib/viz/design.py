@@ -65,21 +65,19 @@ def plot_design(ax, drawing):
     return artists
 
 
-def plot_front(ax, front, chosen_kg=None):
-    """A front's points (dicts with ``moving_mass_kg`` and one more key) and the chosen design's mass.
+def plot_front(ax, masses_kg, values, label, chosen_kg=None):
+    """A front's points, moving mass kg against ``values`` (``label``: what they are, with the unit), and the
+    chosen design's mass.
 
     >>> from matplotlib.figure import Figure
     >>> fig = Figure()
-    >>> artists = plot_front(fig.subplots(), [{"moving_mass_kg": 3.0, "deflection_mm": 2.0},
-    ...                                       {"moving_mass_kg": 4.0, "deflection_mm": 1.0}], 3.0)
-    >>> fig.axes[0].get_ylabel(), len(artists)
-    ('deflection_mm', 2)
+    >>> artists = plot_front(fig.subplots(), [3.0, 4.0], [2.0, 1.0], "tool deflection, mm", 3.0)
+    >>> fig.axes[0].get_ylabel(), fig.axes[0].lines[0].get_ydata().tolist(), len(artists)
+    ('tool deflection, mm', [2.0, 1.0], 2)
     """
-    other = next(k for k in front[0] if k != "moving_mass_kg")
-    mass, value = [p["moving_mass_kg"] for p in front], [p[other] for p in front]
-    artists = ax.plot(mass, value, "o-", drawstyle="steps-post", label="front")
+    artists = ax.plot(masses_kg, values, "o-", drawstyle="steps-post", label="front")
     if chosen_kg is not None:
         artists.append(ax.axvline(chosen_kg, color="k", ls=":", label="the design"))
-    ax.set(xlabel="moving mass, kg", ylabel=plain_text(other), title="Pareto front")
+    ax.set(xlabel="moving mass, kg", ylabel=plain_text(label), title="Pareto front")
     ax.legend(fontsize=7)
     return artists
