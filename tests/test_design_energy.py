@@ -11,7 +11,7 @@ from test_design_optimum import _small_problem
 from ledlib.cli import main
 from ledlib.design.energy import energy_values, work_gradient
 from ledlib.design.evaluate import _energy, evaluate_designs, thetas
-from ledlib.design.levels import too_compliant
+from ledlib.design.levels import lightest_over_levels, too_compliant
 from ledlib.design.problem import design_problem
 from ledlib.design.solve import solve
 from ledlib.design.space import space_from_dict
@@ -118,3 +118,17 @@ def test_the_command_says_the_energy_is_unproven_and_why_its_drive_is_heavier(tm
     out = capsys.readouterr().out
     assert "least-energy design of" in out and "not proven (gap " in out
     assert "(that heavier drive does less work)" in out
+
+
+def test_the_energy_and_the_mass_call_the_same_designs_feasible():
+    # a design too compliant with its lightest drives counts where stiffer gears make it pass, and only there
+    problem = dataclasses.replace(_small_problem("energy"), max_deflection_m=0.0025)
+    designs = np.array(list(itertools.product(*(range(k) for k in problem.sizes))))
+    _, by_mass, _ = lightest_over_levels(dataclasses.replace(problem, objective="mass"), designs)
+    _, by_energy = energy_values(problem, designs, np.zeros(len(designs)))
+    np.testing.assert_array_equal(by_energy, by_mass)
+    assert too_compliant(evaluate_designs(problem, designs)).any() and by_mass.any() and not by_mass.all()
+    s = load_structure()
+    for objective in ("mass", "energy"):  # 0.3 mm: the paper's arm passes with no drive set
+        found = solve(design_problem(s, space_from_dict({}, s), objective=objective, max_deflection_m=0.0003))
+        assert found.design is None and found.proven

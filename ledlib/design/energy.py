@@ -10,9 +10,9 @@ at most the catalog's heaviest drive ``M``. With ``g`` a subgradient of ``E`` at
 no drive set does less work than the lightest.
 
 A single design's value for the search (:func:`energy_values`) is that bound (or the relaxation's of the design
-over every drive set, :mod:`ledlib.design.bound`, where higher) wherever its lightest drives pass every check
-but, perhaps, the deflection and the frequency — stiffer, heavier gears may pass those, so the value is a lower
-bound of its least energy, and that least itself where the lightest drives pass and ``g >= 0``. The search over
+over every drive set, :mod:`ledlib.design.bound`, where higher) wherever some drive set passes every check: its
+lightest drives, or stiffer, heavier gears where those leave it too compliant (then the value is a lower bound
+of its least energy; it is that least itself where the lightest drives pass and ``g >= 0``). The search over
 those values proves their least, a lower bound of every design's energy; :func:`settle` gives what the design
 found attains (the proven optimum where the two agree; else the gap says by how much it may miss).
 """
@@ -84,10 +84,16 @@ def energy_values(problem, designs, relaxed):
     """
     designs = np.atleast_2d(np.asarray(designs, dtype=int))
     e = evaluate_designs(_without_stiffness_limits(problem), designs)  # feasible: every check but those two passes
+    feasible = e.feasible.copy()
+    compliant = np.flatnonzero(feasible & ((e.deflection_m > problem.max_deflection_m)
+                                           | (e.frequency_rad_s < problem.frequency_rad_s)))
+    if len(compliant):  # feasible where stiffer gears make it pass (exact over the levels: no other drives do)
+        feasible[compliant] = lightest_over_levels(dataclasses.replace(problem, objective="mass"),
+                                                   designs[compliant])[1]
     heaviest = np.nanmax(problem.pairs[0][0].mass_kg) + problem.housing_kg  # (n,) no pair is heavier
     shortfall = (np.minimum(0.0, work_gradient(problem, designs, e)) * (heaviest - e.drive_kg)).sum(axis=1)
     value = np.maximum(np.asarray(relaxed, dtype=float), e.objective + shortfall)
-    return np.where(e.feasible, value, np.inf), e.feasible
+    return np.where(feasible, value, np.inf), feasible
 
 
 def _without_stiffness_limits(problem):
@@ -96,8 +102,9 @@ def _without_stiffness_limits(problem):
 
 
 def settle(problem, design):
-    """The least energy a design is found to attain, J, and its gear levels (n,) N·m/rad (empty: its lightest
-    drives; inf: no drives pass). Its lightest drives where they pass every check and their energy is proven
+    """The least energy a design that :func:`energy_values` calls feasible is found to attain, J, and its gear
+    levels (n,) N·m/rad (empty: its lightest drives). Its lightest drives where they pass every check and their
+    energy is proven
     least (:func:`work_gradient`); else, from its lightest drives that pass (over the gear levels,
     :mod:`ledlib.design.levels`), each pitch joint's level in turn set to the one of least energy that passes,
     until none changes: an upper value (the gap to the search's bound says by how much it may miss).
@@ -115,9 +122,7 @@ def settle(problem, design):
     if e.feasible[0] and work_gradient(problem, [design], e)[0].min() >= 0:
         return float(e.objective[0]), ()
     mass = dataclasses.replace(problem, objective="mass")
-    _, feasible, least = lightest_over_levels(mass, [design])
-    if not feasible[0]:
-        return np.inf, ()
+    least = lightest_over_levels(mass, [design])[2]
     least = lowest_levels(mass, design, least[0])  # the mass's drives: no level higher than they need
     energy = float(evaluate_designs(problem, [design], [least]).objective[0])
     K = problem.stiffness_Nm_per_rad

@@ -73,8 +73,8 @@ def solve(problem, executor=None, max_boxes=10_000_000, batch=BATCH, progress=No
     else:
         levels = () if r.design is None else lightest_over_levels(problem, [r.design])[2][0]
         levels = tuple(float(x) for x in (lowest_levels(problem, r.design, levels) if np.any(levels) else levels))
-    return Optimum(r.design if np.isfinite(objective) else None, objective, r.total, r.evaluated, r.pruned, r.boxes,
-                   gap, proven, time.perf_counter() - start, r.dived, levels)
+    return Optimum(r.design, objective, r.total, r.evaluated, r.pruned, r.boxes, gap, proven,
+                   time.perf_counter() - start, r.dived, levels)
 
 
 def evaluate_optimum(problem, found):
