@@ -191,9 +191,10 @@ def test_the_report_tables_and_draws_a_front_given_and_escapes_the_space_name(tm
     space = space_from_dict(read_toml(tmp_path / "s<b>x.toml")[0]["design"], structure, str(tmp_path / "s<b>x.toml"))
     problem = design_problem(structure, space, max_deflection_m=4e-3)
     found = solve(problem)
-    front = [{"moving_mass_kg": 7.1283, "deflection_mm": 2.595}, {"moving_mass_kg": 7.5, "deflection_mm": 1.9}]
+    front = [{"point": 1, "moving_mass_kg": 7.1283, "tool_deflection_m": 0.002595},   # front_rows' keys
+             {"point": 2, "moving_mass_kg": 7.5, "tool_deflection_m": 0.0019}]
     page = design_report(problem, found, load_catalog(), {"robot": "<i>arm</i>"}, design_figures, front)
-    assert page.count("<img") == 2 and "Pareto front" in page and "<td>1.9</td>" in page
+    assert page.count("<img") == 2 and "Pareto front" in page and "<td>0.0019</td>" in page
     assert "<b>x" not in page and "&lt;b&gt;x" in page and "<i>arm" not in page
 
 
