@@ -104,10 +104,9 @@ def _without_stiffness_limits(problem):
 def settle(problem, design):
     """The least energy a design that :func:`energy_values` calls feasible is found to attain, J, and its gear
     levels (n,) N·m/rad (empty: its lightest drives). Its lightest drives where they pass every check and their
-    energy is proven
-    least (:func:`work_gradient`); else, from its lightest drives that pass (over the gear levels,
-    :mod:`ledlib.design.levels`), each pitch joint's level in turn set to the one of least energy that passes,
-    until none changes: an upper value (the gap to the search's bound says by how much it may miss).
+    energy is proven least (:func:`work_gradient`); else, from its lightest drives that pass (over the gear
+    levels, :mod:`ledlib.design.levels`), each pitch joint's level in turn set to the one of least energy that
+    passes, until none changes: an upper value (the gap to the search's bound says by how much it may miss).
 
     >>> from ledlib.sizing import load_structure
     >>> from ledlib.design.problem import design_problem
@@ -121,10 +120,12 @@ def settle(problem, design):
     e = evaluate_designs(problem, [design])
     if e.feasible[0] and work_gradient(problem, [design], e)[0].min() >= 0:
         return float(e.objective[0]), ()
-    mass = dataclasses.replace(problem, objective="mass")
-    least = lightest_over_levels(mass, [design])[2]
-    least = lowest_levels(mass, design, least[0])  # the mass's drives: no level higher than they need
-    energy = float(evaluate_designs(problem, [design], [least]).objective[0])
+    if e.feasible[0]:  # the lightest drives pass, but a heavier one may do less work
+        least, energy = np.zeros(problem.n), float(e.objective[0])
+    else:  # too compliant: the lightest drives that pass, no level higher than they need
+        mass = dataclasses.replace(problem, objective="mass")
+        least = lowest_levels(mass, design, lightest_over_levels(mass, [design])[2][0])
+        energy = float(evaluate_designs(problem, [design], [least]).objective[0])
     K = problem.stiffness_Nm_per_rad
     levels = np.r_[0.0, np.unique(K[np.isfinite(K)])]
     changed = True
