@@ -43,6 +43,17 @@ def test_the_response_is_the_brute_force_optimum_and_a_payload_never_lightens_it
     assert masses[1] >= masses[0]
 
 
+def test_the_response_names_the_drives_on_the_base_and_the_stiffer_gears_it_needs():
+    # the small space at 1 kg and 1.5 mm: drives 3 and 4 on the base, stiffer gears than the lightest drives'
+    response = design_response(1.0, 1.5, 20.0, space_file="data/design/paper_arm_small_space.toml")
+    found = response.optimum
+    assert found.proven and any(found.gear_levels)
+    assert "; drives on the base: 3, 4; gears at least: " in response.text
+    for j, level in enumerate(found.gear_levels):
+        assert (f"joint {j + 1} {level:,.0f} N·m/rad" in response.text) == (level > 0)
+    assert "link 2 cfrp_quasi_isotropic box 60 x 60 x 2 mm, 0.4 m;" in response.text
+
+
 def test_the_problem_is_kept_per_file_version(space):
     first = design_problem_for(0.0, 4.0, 20.0, space_file=space)
     assert design_problem_for(0.0, 4.0, 20.0, space_file=space) is first

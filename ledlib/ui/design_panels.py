@@ -106,9 +106,16 @@ def design_response(payload_kg=0.0, max_deflection_mm=3.0, bandwidth_rad_s=20.0,
             f"{bandwidth_rad_s:g} rad/s")
     e = evaluate_optimum(problem, found)
     options = [t.options[k] for t, k in zip(problem.tables, found.design[:problem.n], strict=True)]
-    links = "; ".join(f"link {i + 1} {o.material} {o.section.describe()}" for i, o in enumerate(options))
+    _, lengths, placements = (part[0] for part in problem.split([found.design]))
+    links = "; ".join(f"link {i + 1} {o.material} {o.section.describe()}, {problem.space.lengths_m[i][k]:g} m"
+                      for i, (o, k) in enumerate(zip(options, lengths, strict=True)))
+    on_base = [j + 1 for j, (names, k) in enumerate(zip(problem.space.placements, placements, strict=True))
+               if names[k] == "base"]
+    gears = [f"joint {j + 1} {k:,.0f} N·m/rad" for j, k in enumerate(found.gear_levels) if k > 0]
     text = (f"moving mass {e.moving_mass_kg[0]:.3f} kg, tool deflection {e.deflection_m[0] * 1000:.3f} mm "
-            f"({'proven' if found.proven else 'not proven'}; {found.boxes:,} boxes, {found.seconds:.1f} s): {links}")
+            f"({'proven' if found.proven else 'not proven'}; {found.boxes:,} boxes, {found.seconds:.1f} s): {links}"
+            + (f"; drives on the base: {', '.join(map(str, on_base))}" if on_base else "")
+            + (f"; gears at least: {', '.join(gears)}" if gears else ""))
     return DesignResponse(found, float(e.moving_mass_kg[0]), float(e.deflection_m[0]), text)
 
 
